@@ -28,7 +28,8 @@ def time_gap(s: np.ndarray, v: np.ndarray, h_max: float) -> np.ndarray:
     """
     s = np.asarray(s, dtype=float)
     v = np.asarray(v, dtype=float)
-    h = np.full(np.broadcast_shapes(s.shape, v.shape), h_max)
+    shape = s.shape if s.shape == v.shape else np.broadcast_shapes(s.shape, v.shape)
+    h = np.full(shape, h_max)
     with np.errstate(over="ignore"):  # s / v overflows to inf for subnormal v; clipped below
         np.divide(s, v, out=h, where=v > 0.0)
     return np.minimum(np.maximum(h, 0.0, out=h), h_max, out=h)

@@ -17,6 +17,8 @@ import xml.etree.ElementTree as ET
 from dataclasses import dataclass
 from pathlib import Path
 
+import numpy as np
+
 from i24sim.scenarios.schema import Scenario
 
 from .runner import PairOptions, load_summary, run_pair
@@ -26,38 +28,54 @@ _INPUTS = ("run.sumocfg", "routes.rou.xml", "detectors.add.xml", "boundary.add.x
 
 @dataclass(frozen=True)
 class BenchResult:
-    """Timings of one benchmark.
+    """Timings of one benchmark (medians over the repetitions).
 
     Attributes:
         simulated_s: simulated time [s].
         loop_wall_s: wall time of the controlled libsumo run [s].
+        loop_in_sumo_s: of that, the time inside libsumo's start, simulationStep and close
+            [s]; the rest is the loop's own work (observation, controller, TSE, bookkeeping).
         sumo_wall_s: wall time of plain ``sumo`` on the same configuration [s].
-        vehicle_steps: vehicle updates SUMO performed.
+        vehicle_steps: vehicle updates plain ``sumo`` performed.
         avs: AVs in the controlled run.
+        loop_vehicle_steps: vehicle updates of the controlled run (its AVs drive differently,
+            so its traffic, and the work per step, differs slightly from the reference's).
+        repeat: how many (loop, sumo) pairs were timed, alternately.
+        ratios: loop / sumo of each pair.
     """
 
     simulated_s: float
     loop_wall_s: float
+    loop_in_sumo_s: float
     sumo_wall_s: float
     vehicle_steps: int
     avs: int
+    loop_vehicle_steps: int
+    repeat: int = 1
+    ratios: tuple[float, ...] = ()
 
     @property
     def ratio(self) -> float:
-        """Controlled-run time over plain-sumo time."""
-        return self.loop_wall_s / self.sumo_wall_s
+        """Controlled-run time over plain-sumo time (median of the pairs)."""
+        return float(np.median(self.ratios)) if self.ratios else self.loop_wall_s / self.sumo_wall_s
 
     def as_dict(self) -> dict:
         """JSON-able dict with derived rates."""
         return {
             "simulated_s": self.simulated_s,
+            "repeat": self.repeat,
             "loop_wall_s": round(self.loop_wall_s, 2),
+            "loop_in_sumo_s": round(self.loop_in_sumo_s, 2),
+            "loop_own_share": round(1.0 - self.loop_in_sumo_s / self.loop_wall_s, 4),
             "sumo_wall_s": round(self.sumo_wall_s, 2),
             "ratio": round(self.ratio, 3),
+            "ratios": [round(r, 3) for r in self.ratios],
+            "libsumo_vs_sumo": round(self.loop_in_sumo_s / self.sumo_wall_s, 3),
             "real_time_factor_loop": round(self.simulated_s / self.loop_wall_s, 2),
             "real_time_factor_sumo": round(self.simulated_s / self.sumo_wall_s, 2),
             "vehicle_steps": self.vehicle_steps,
-            "vehicle_steps_per_s_loop": round(self.vehicle_steps / self.loop_wall_s),
+            "vehicle_steps_loop": self.loop_vehicle_steps,
+            "vehicle_steps_per_s_loop": round(self.loop_vehicle_steps / self.loop_wall_s),
             "vehicle_steps_per_s_sumo": round(self.vehicle_steps / self.sumo_wall_s),
             "avs": self.avs,
         }
@@ -78,23 +96,40 @@ def plain_sumo(run_dir: Path) -> tuple[float, int]:
             capture_output=True,
         )
         wall = time.perf_counter() - t0
-        perf = ET.parse(Path(tmp) / "statistics.xml").getroot().find("performance")
-        updates = round(
-            float(perf.get("vehicleUpdatesPerSecond")) * float(perf.get("clockDuration"))
-        )
-        return wall, updates
+        return wall, vehicle_updates(Path(tmp) / "statistics.xml")
 
 
-def benchmark(scenario: Scenario, work_dir: Path | None = None) -> BenchResult:
-    """Time the controlled run and plain ``sumo`` on its exported configuration."""
-    with tempfile.TemporaryDirectory(prefix="i24sim-bench-", dir=work_dir) as tmp:
-        out = run_pair(scenario, Path(tmp) / "run", PairOptions(kinds=("controlled",)))
-        summary = load_summary(out / "controlled")
-        sumo_wall, updates = plain_sumo(out / "controlled")
+def vehicle_updates(statistics: Path) -> int:
+    """Vehicle updates of a run, from SUMO's statistic output."""
+    perf = ET.parse(statistics).getroot().find("performance")
+    return round(float(perf.get("vehicleUpdatesPerSecond")) * float(perf.get("clockDuration")))
+
+
+def benchmark(scenario: Scenario, repeat: int = 3, work_dir: Path | None = None) -> BenchResult:
+    """Time the controlled run and plain ``sumo`` on its exported configuration.
+
+    The two are timed alternately ``repeat`` times and the medians reported: on a shared
+    machine single timings of the same run vary by 10-20 %.
+    """
+    loop, in_sumo, ref, ratios = [], [], [], []
+    for _ in range(max(1, repeat)):
+        with tempfile.TemporaryDirectory(prefix="i24sim-bench-", dir=work_dir) as tmp:
+            out = run_pair(scenario, Path(tmp) / "run", PairOptions(kinds=("controlled",)))
+            summary = load_summary(out / "controlled")
+            sumo_wall, updates = plain_sumo(out / "controlled")
+            loop_updates = vehicle_updates(out / "controlled" / "statistics.xml")
+        loop.append(summary["wall_s"])
+        in_sumo.append(summary["sumo_wall_s"])
+        ref.append(sumo_wall)
+        ratios.append(summary["wall_s"] / sumo_wall)
     return BenchResult(
         simulated_s=summary["simulated_s"],
-        loop_wall_s=summary["wall_s"],
-        sumo_wall_s=sumo_wall,
+        loop_wall_s=float(np.median(loop)),
+        loop_in_sumo_s=float(np.median(in_sumo)),
+        sumo_wall_s=float(np.median(ref)),
         vehicle_steps=updates,
         avs=summary["avs"],
+        loop_vehicle_steps=loop_updates,
+        repeat=len(ratios),
+        ratios=tuple(ratios),
     )

@@ -68,6 +68,7 @@ class AVFleet:
         eligible_routes: route ids that may become AVs (None: all).
         counted_type: only vehicles inserted with this type are counted and may become AVs
             (a platoon's leader, for example, has its own type and is never an AV).
+        dt: simulation step [s] (for the leader acceleration).
     """
 
     api: Any
@@ -86,7 +87,10 @@ class AVFleet:
     counted: int = 0
     chosen: int = 0
     leader_changes: list[tuple[float, str, str, str, float, float]] = field(default_factory=list)
-    _last_leader: dict[str, tuple[str, float]] = field(default_factory=dict)
+    dt: float = 0.1
+    _last_leader: dict[str, tuple[str, float, float]] = field(default_factory=dict)
+    _lane_info: dict[str, dict[str, tuple[float, bool]]] = field(default_factory=dict)
+    _bound: tuple | None = None
 
     def admit(self, departed: list[str] | tuple[str, ...]) -> None:
         """Count newly inserted vehicles and turn every ``every``-th into an AV."""
@@ -108,6 +112,7 @@ class AVFleet:
             self.ids.append(vid)
             self.all_ids.append(vid)
             self._lanes_of[vid] = self.route_lanes.get(route, {})
+            self._lane_info[vid] = {}
             self.chosen += 1
 
     def drop(self, arrived: list[str] | tuple[str, ...]) -> None:
@@ -118,10 +123,18 @@ class AVFleet:
             for v in gone:
                 self._last_leader.pop(v, None)
                 self._lanes_of.pop(v, None)
+                self._lane_info.pop(v, None)
 
     def observe(self, t: float) -> Observation:
-        """Observation of every AV (one batch of getters) and leader-change bookkeeping."""
-        veh = self.api.vehicle
+        """Observation of every AV (one batch of getters) and leader-change bookkeeping.
+
+        Five libsumo calls per AV: lane, lane position, speed, leader, leader speed. The
+        leader's acceleration is its speed change over the last step, ``(v_l(t) - v_l(t -
+        dt)) / dt``, when the AV had the same leader one step earlier (what SUMO's
+        ``getAcceleration`` returns, without the call, and including any change a step hook
+        made to the leader's speed); only for a new leader is ``getAcceleration`` asked.
+        """
+        get_lane, get_pos, get_speed, get_leader, get_accel = self._getters()
         n = len(self.ids)
         x = np.empty(n)
         v = np.empty(n)
@@ -130,29 +143,69 @@ class AVFleet:
         a_l = np.full(n, np.nan)
         leaders = [""] * n
         must_change = np.zeros(n, bool)
-        offsets = self.offsets
+        last = self._last_leader
+        lane_info = self._lane_info
+        inv_dt = 1.0 / self.dt if self.dt > 0 else 0.0
+        min_gap = self.min_gap
         for i, vid in enumerate(self.ids):
-            lane = veh.getLaneID(vid)
-            edge = lane[: lane.rfind("_")]
-            x[i] = offsets.get(edge, np.nan) + veh.getLanePosition(vid)
-            good = self._lanes_of[vid].get(edge)
-            must_change[i] = good is not None and lane not in good
-            v[i] = veh.getSpeed(vid)
-            lead = veh.getLeader(vid, LEADER_LOOKAHEAD_M)
-            if lead and lead[0]:
-                lid, dist = lead
+            lane = get_lane(vid)
+            info = lane_info[vid].get(lane)
+            if info is None:
+                info = self._describe_lane(vid, lane)
+            x[i] = info[0] + get_pos(vid)
+            must_change[i] = info[1]
+            v[i] = get_speed(vid)
+            lid, dist = get_leader(vid, LEADER_LOOKAHEAD_M) or ("", 0.0)
+            prev = last.get(vid)
+            if lid:
                 leaders[i] = lid
-                s[i] = dist + self.min_gap
-                v_l[i] = veh.getSpeed(lid)
-                a_l[i] = veh.getAcceleration(lid)
-            prev = self._last_leader.get(vid)
-            if prev is not None and prev[0] != leaders[i]:
-                self.leader_changes.append((t, vid, prev[0], leaders[i], prev[1], float(s[i])))
-            self._last_leader[vid] = (leaders[i], float(s[i]))
+                gap = s[i] = dist + min_gap
+                speed = v_l[i] = get_speed(lid)
+                if prev is not None and prev[0] == lid and inv_dt:
+                    a_l[i] = (speed - prev[2]) * inv_dt
+                else:
+                    a_l[i] = get_accel(lid)
+                last[vid] = (lid, gap, speed)
+            else:
+                gap = speed = np.inf
+                last[vid] = ("", gap, speed)
+            if prev is not None and prev[0] != lid:
+                self.leader_changes.append((t, vid, prev[0], lid, prev[1], gap))
         return Observation(list(self.ids), x, v, s, v_l, a_l, leaders, must_change)
+
+    def _getters(self) -> tuple:
+        """The five per-AV getters, bound once (libsumo's compiled functions when available).
+
+        libsumo's public ``vehicle.getX`` are Python wrappers around ``_libsumo.vehicle_getX``;
+        calling the compiled function directly halves the cost of a getter. Over TraCI
+        (``--gui``) the public functions are used.
+        """
+        if self._bound is None:
+            veh = self.api.vehicle
+            raw = getattr(self.api, "_libsumo", None)
+
+            def pick(name: str):
+                return getattr(raw, f"vehicle_{name}", None) or getattr(veh, name)
+
+            self._bound = tuple(
+                pick(name) for name in ("getLaneID", "getLanePosition", "getSpeed", "getLeader")
+            ) + (veh.getAcceleration,)
+        return self._bound
+
+    def _describe_lane(self, vid: str, lane: str) -> tuple[float, bool]:
+        """Mainline offset [m] of ``lane``'s edge and whether ``lane`` fails ``vid``'s route.
+
+        The offset is NaN off the mainline; the result is cached per AV and lane.
+        """
+        edge = lane[: lane.rfind("_")]
+        good = self._lanes_of[vid].get(edge)
+        info = (self.offsets.get(edge, np.nan), good is not None and lane not in good)
+        self._lane_info[vid][lane] = info
+        return info
 
     def actuate(self, ids: list[str], command: np.ndarray) -> None:
         """Apply speed commands [m/s]; ``-1`` (or NaN) hands the AV back to SUMO's model."""
-        set_speed = self.api.vehicle.setSpeed
+        raw = getattr(self.api, "_libsumo", None)
+        set_speed = getattr(raw, "vehicle_setSpeed", None) or self.api.vehicle.setSpeed
         for vid, value in zip(ids, command.tolist(), strict=True):
             set_speed(vid, value if value == value and value >= 0 else -1.0)

@@ -138,6 +138,7 @@ def run_simulation(
         route_lanes={rid: topo.lanes_along(edges) for rid, edges in files.routes.items()},
         eligible_routes=eligible,
         counted_type=HUMAN_TYPE,
+        dt=dt,
     )
     controller = TwoLayerController(
         controller_params(scenario), variant=scenario.controller.variant, dt=dt
@@ -146,13 +147,17 @@ def run_simulation(
     commands: list[pd.DataFrame] = []
     departures: list[tuple[float, tuple[str, ...]]] = []
     area = api.lanearea
-    wall0 = time.perf_counter()
+    clock = time.perf_counter
+    wall0 = clock()
     api.start(files.sumo_command(options.gui))
+    sumo_wall = clock() - wall0  # wall time inside SUMO's start, steps and close [s]
     try:
         for hook in hooks:
             hook.on_start(api, files)
         for k in range(1, n_steps + 1):
+            t0 = clock()
             api.simulationStep()
+            sumo_wall += clock() - t0
             t = k * dt
             departed = api.simulation.getDepartedIDList()
             if departed:
@@ -183,6 +188,7 @@ def run_simulation(
                                 "x": obs.x,
                                 "v": obs.v,
                                 "s": obs.s,
+                                "leader": obs.leaders,
                                 "v_l": obs.v_l,
                                 "a_l": obs.a_l,
                                 "v_des": controller.last_desired_speed,
@@ -192,8 +198,10 @@ def run_simulation(
                         )
                     )
     finally:
+        t0 = clock()
         api.close()
-    wall = time.perf_counter() - wall0
+        sumo_wall += clock() - t0
+    wall = clock() - wall0
 
     folder = files.folder
     tse.table().to_parquet(folder / "tse.parquet", index=False)
@@ -226,6 +234,7 @@ def run_simulation(
         "step_s": dt,
         "simulated_s": n_steps * dt,
         "wall_s": round(wall, 3),
+        "sumo_wall_s": round(sumo_wall, 3),
         "real_time_factor": round(n_steps * dt / wall, 3) if wall > 0 else math.inf,
         "penetration": scenario.av.penetration if options.controlled else 0.0,
         "av_every": every,

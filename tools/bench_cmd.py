@@ -23,6 +23,9 @@ def register(sub: argparse._SubParsersAction) -> None:
     run.add_argument("scenario", type=Path, nargs="?", default=Path("scenarios/i24_moderate.toml"))
     run.add_argument("--horizon", type=float, help="override simulation.horizon_s [s]")
     run.add_argument("--set", dest="overrides", action="append", default=[], metavar="KEY=VALUE")
+    run.add_argument(
+        "--repeat", type=int, default=3, help="timed (loop, sumo) pairs; medians are reported"
+    )
     run.add_argument("--json", action="store_true", help="print one JSON object")
     run.set_defaults(func=_bench_run)
 
@@ -45,6 +48,14 @@ def register(sub: argparse._SubParsersAction) -> None:
         choices=["light", "moderate", "heavy"],
     )
     cong.add_argument("--seed", type=int, default=1)
+    cong.add_argument(
+        "--set",
+        dest="overrides",
+        action="append",
+        default=[],
+        metavar="KEY=VALUE",
+        help="scenario override for every level (e.g. drivers.noise=acceleration)",
+    )
     cong.add_argument("--out", type=Path, help="keep the runs here (default: a temp folder)")
     cong.add_argument("--json", action="store_true")
     cong.set_defaults(func=_bench_congestion)
@@ -75,11 +86,14 @@ def _bench_run(args: argparse.Namespace) -> int:
         overrides.append(f"simulation.horizon_s={args.horizon}")
     overrides.append("outputs.report=false")
     scenario = load_scenario(args.scenario, overrides)
-    result = benchmark(scenario).as_dict()
+    result = benchmark(scenario, repeat=args.repeat).as_dict()
     if args.json:
         print(json.dumps(result, indent=2))
         return 0
-    print(f"{scenario.name}: {result['simulated_s']:g} s simulated, {result['avs']} AVs")
+    print(
+        f"{scenario.name}: {result['simulated_s']:g} s simulated, {result['avs']} AVs, "
+        f"medians of {result['repeat']} alternating timings"
+    )
     print(
         f"  libsumo loop (controller + TSE + FCD): {result['loop_wall_s']:8.1f} s wall, "
         f"x{result['real_time_factor_loop']:.1f} real time, "
@@ -91,7 +105,14 @@ def _bench_run(args: argparse.Namespace) -> int:
         f"{result['vehicle_steps_per_s_sumo']:,} vehicle-steps/s"
     )
     print(
-        f"  ratio loop / sumo: {result['ratio']:.3f}  ({result['vehicle_steps']:,} vehicle-steps)"
+        f"  ratio loop / sumo: {result['ratio']:.3f} (pairs: "
+        f"{', '.join(f'{r:.3f}' for r in result['ratios'])}; {result['vehicle_steps']:,} "
+        "vehicle-steps)"
+    )
+    print(
+        f"  of the loop's wall time, {100 * result['loop_own_share']:.1f} % is the loop's own "
+        f"work (observation, controller, TSE); libsumo's own time / plain sumo: "
+        f"{result['libsumo_vs_sumo']:.3f}"
     )
     return 0
 
@@ -107,7 +128,9 @@ def _bench_congestion(args: argparse.Namespace) -> int:
     with tempfile.TemporaryDirectory(prefix="i24sim-congestion-") as tmp:
         root = args.out or Path(tmp)
         for level in args.levels:
-            scenario = load_scenario(SCENARIO_DIR / f"i24_{level}.toml", [f"seed={args.seed}"])
+            scenario = load_scenario(
+                SCENARIO_DIR / f"i24_{level}.toml", [f"seed={args.seed}", *args.overrides]
+            )
             run = run_pair(scenario, root / level, PairOptions(kinds=("baseline",), force=True))
             results[level] = congestion_report(run / "baseline", scenario.simulation.warmup_s)
             if not args.json:

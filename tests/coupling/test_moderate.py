@@ -26,7 +26,8 @@ def test_demand_grows_with_level():
 
 
 @pytest.mark.parametrize(
-    ("name", "runs"), [("penetration", 30), ("tse_quality", 180), ("lane_change", 90)]
+    ("name", "runs"),
+    [("penetration", 30), ("tse_quality", 180), ("lane_change", 90), ("lane_change_quick", 30)],
 )
 def test_shipped_sweeps_validate(name, runs):
     p = plan(load_sweep(SCENARIO_DIR / "sweeps" / f"{name}.toml"))

@@ -96,6 +96,23 @@ def test_only_avs_are_overridden_and_follow_the_command(paired):
     assert (err < 1e-3).mean() > 0.999, err.describe()
 
 
+def test_observed_leader_state_is_sumos(paired):
+    """Gap, leader speed and leader acceleration (from the speed history) match SUMO's FCD."""
+    cmd = pd.read_parquet(paired / "controlled" / "commands.parquet")
+    led = cmd[cmd.leader != ""]
+    assert len(led) > 1000
+    fcd = pd.read_parquet(paired / "controlled" / "fcd.parquet")
+    fcd["time"] = (fcd.timestep_time * 10).round().astype(int)
+    joined = led.assign(time=(led.time * 10).round().astype(int)).merge(
+        fcd[["time", "vehicle_id", "vehicle_speed", "vehicle_acceleration"]],
+        left_on=["time", "leader"],
+        right_on=["time", "vehicle_id"],
+    )
+    assert len(joined) > 0.99 * len(led)
+    np.testing.assert_allclose(joined.v_l, joined.vehicle_speed, atol=1e-9)
+    np.testing.assert_allclose(joined.a_l, joined.vehicle_acceleration, atol=1e-6)
+
+
 def test_published_tse_matches_fcd(paired):
     tse = pd.read_parquet(paired / "baseline" / "tse.parquet")
     fcd = pd.read_parquet(paired / "baseline" / "fcd.parquet")

@@ -216,3 +216,17 @@ def test_interrupted_run_leaves_no_output(tmp_path):
     assert proc.returncode != 0
     assert not out.exists()
     assert not list(tmp_path.glob(".out*"))
+
+
+def test_benchmark_plumbing(tmp_path):
+    """`bench run` times alternating pairs; this checks its bookkeeping, never a timing."""
+    from i24sim.coupling.bench import benchmark
+
+    result = benchmark(_scenario(tmp_path, horizon=90), repeat=2, work_dir=tmp_path)
+    d = result.as_dict()
+    assert d["repeat"] == 2 and len(d["ratios"]) == 2
+    assert 0 < result.loop_in_sumo_s < result.loop_wall_s
+    assert 0 < d["loop_own_share"] < 1
+    assert result.vehicle_steps > 0 and result.loop_vehicle_steps > 0
+    assert result.avs > 0
+    assert list(tmp_path.glob("i24sim-bench-*")) == []  # temporary folders are removed

@@ -9,8 +9,10 @@ controller and the TSE.
 
 from __future__ import annotations
 
+import math
 import shutil
 import subprocess
+import sys
 import tempfile
 import time
 import xml.etree.ElementTree as ET
@@ -40,8 +42,10 @@ class BenchResult:
         avs: AVs in the controlled run.
         loop_vehicle_steps: vehicle updates of the controlled run (its AVs drive differently,
             so its traffic, and the work per step, differs slightly from the reference's).
-        repeat: how many (loop, sumo) pairs were timed, alternately.
-        ratios: loop / sumo of each pair.
+        stepping_wall_s: libsumo stepping the same configuration with nothing else in the
+            loop [s] (the library's own cost against the binary).
+        repeat: how many (loop, stepping, sumo) triples were timed, alternately.
+        ratios: loop / sumo of each triple.
     """
 
     simulated_s: float
@@ -51,6 +55,7 @@ class BenchResult:
     vehicle_steps: int
     avs: int
     loop_vehicle_steps: int
+    stepping_wall_s: float = math.nan
     repeat: int = 1
     ratios: tuple[float, ...] = ()
 
@@ -71,6 +76,8 @@ class BenchResult:
             "ratio": round(self.ratio, 3),
             "ratios": [round(r, 3) for r in self.ratios],
             "libsumo_vs_sumo": round(self.loop_in_sumo_s / self.sumo_wall_s, 3),
+            "stepping_wall_s": round(self.stepping_wall_s, 2),
+            "stepping_vs_sumo": round(self.stepping_wall_s / self.sumo_wall_s, 3),
             "real_time_factor_loop": round(self.simulated_s / self.loop_wall_s, 2),
             "real_time_factor_sumo": round(self.simulated_s / self.sumo_wall_s, 2),
             "vehicle_steps": self.vehicle_steps,
@@ -81,17 +88,39 @@ class BenchResult:
         }
 
 
+def _copy_inputs(run_dir: Path, tmp: str) -> Path:
+    """Copy a run's SUMO inputs into ``tmp``; the path of the copied configuration."""
+    for name in _INPUTS:
+        if (run_dir / name).exists():
+            shutil.copy(run_dir / name, tmp)
+    return Path(tmp) / "run.sumocfg"
+
+
+def libsumo_stepping(run_dir: Path, n_steps: int) -> float:
+    """Wall time [s] of libsumo stepping a run's configuration ``n_steps`` times, nothing else.
+
+    Runs in its own process (libsumo is one simulation per process) on a copy of the inputs.
+    """
+    with tempfile.TemporaryDirectory(prefix="i24sim-bench-") as tmp:
+        config = _copy_inputs(run_dir, tmp)
+        done = subprocess.run(
+            [sys.executable, "-m", "i24sim.coupling.bench", str(config), str(n_steps)],
+            check=True,
+            capture_output=True,
+            text=True,
+        )
+        return float(done.stdout.split()[-1])
+
+
 def plain_sumo(run_dir: Path) -> tuple[float, int]:
     """Run ``sumo -c run.sumocfg`` on a copy of a run's inputs; (wall [s], vehicle updates)."""
     from i24sim.sumo_net.binaries import binary
 
     with tempfile.TemporaryDirectory(prefix="i24sim-bench-") as tmp:
-        for name in _INPUTS:
-            if (run_dir / name).exists():
-                shutil.copy(run_dir / name, tmp)
+        config = _copy_inputs(run_dir, tmp)
         t0 = time.perf_counter()
         subprocess.run(
-            [binary("sumo"), "-c", str(Path(tmp) / "run.sumocfg")],
+            [binary("sumo"), "-c", str(config)],
             check=True,
             capture_output=True,
         )
@@ -108,14 +137,17 @@ def vehicle_updates(statistics: Path) -> int:
 def benchmark(scenario: Scenario, repeat: int = 3, work_dir: Path | None = None) -> BenchResult:
     """Time the controlled run and plain ``sumo`` on its exported configuration.
 
-    The two are timed alternately ``repeat`` times and the medians reported: on a shared
-    machine single timings of the same run vary by 10-20 %.
+    Three timings, alternately ``repeat`` times, medians reported (single timings of the
+    same run vary by 10-20 % on a shared machine): the controlled run, libsumo stepping its
+    exported configuration with nothing else in the loop, and the ``sumo`` binary on it.
     """
-    loop, in_sumo, ref, ratios = [], [], [], []
+    loop, in_sumo, stepping, ref, ratios = [], [], [], [], []
     for _ in range(max(1, repeat)):
         with tempfile.TemporaryDirectory(prefix="i24sim-bench-", dir=work_dir) as tmp:
             out = run_pair(scenario, Path(tmp) / "run", PairOptions(kinds=("controlled",)))
             summary = load_summary(out / "controlled")
+            n_steps = round(summary["simulated_s"] / summary["step_s"])
+            stepping.append(libsumo_stepping(out / "controlled", n_steps))
             sumo_wall, updates = plain_sumo(out / "controlled")
             loop_updates = vehicle_updates(out / "controlled" / "statistics.xml")
         loop.append(summary["wall_s"])
@@ -130,6 +162,23 @@ def benchmark(scenario: Scenario, repeat: int = 3, work_dir: Path | None = None)
         vehicle_steps=updates,
         avs=summary["avs"],
         loop_vehicle_steps=loop_updates,
+        stepping_wall_s=float(np.median(stepping)),
         repeat=len(ratios),
         ratios=tuple(ratios),
     )
+
+
+def _step_only(config: str, n_steps: int) -> float:
+    """libsumo: start ``config``, step ``n_steps`` times, close; wall time [s]."""
+    import libsumo
+
+    t0 = time.perf_counter()
+    libsumo.start(["sumo", "-c", config])
+    for _ in range(n_steps):
+        libsumo.simulationStep()
+    libsumo.close()
+    return time.perf_counter() - t0
+
+
+if __name__ == "__main__":  # python -m i24sim.coupling.bench CONFIG N_STEPS
+    print(f"{_step_only(sys.argv[1], int(sys.argv[2])):.6f}")

@@ -105,6 +105,10 @@ def _bench_run(args: argparse.Namespace) -> int:
         f"{result['vehicle_steps_per_s_sumo']:,} vehicle-steps/s"
     )
     print(
+        f"  libsumo stepping only, same config:    {result['stepping_wall_s']:8.1f} s wall "
+        f"({result['stepping_vs_sumo']:.3f} x sumo: the library's own cost)"
+    )
+    print(
         f"  ratio loop / sumo: {result['ratio']:.3f} (pairs: "
         f"{', '.join(f'{r:.3f}' for r in result['ratios'])}; {result['vehicle_steps']:,} "
         "vehicle-steps)"

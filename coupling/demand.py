@@ -68,6 +68,21 @@ class Topology:
             )
         return good
 
+    def forks(self) -> dict[str, tuple[float, tuple[str, ...]]]:
+        """Mainline lanes that split into two lanes inside the next junction.
+
+        Lane id -> (lane length [m], ids of its internal lanes). These are where a 5th lane
+        starts: the two internal lanes leave from the same lane and overlap for a few metres.
+        """
+        net = read_net(self.coord.net_path)
+        out: dict[str, tuple[float, tuple[str, ...]]] = {}
+        for edge in self.coord.edges:
+            for lane in net.getEdge(edge).getLanes():
+                vias = tuple(sorted({c.getViaLaneID() for c in lane.getOutgoing()} - {""}))
+                if len(vias) > 1:
+                    out[lane.getID()] = (lane.getLength(), vias)
+        return out
+
     def route(self, entry: str, exit_: str) -> tuple[str, ...]:
         """Edges from an entry (upstream edge or on-ramp) to an exit (off-ramp or last edge)."""
         ramps = {r.id: r for r in self.ramps}

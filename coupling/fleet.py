@@ -69,6 +69,8 @@ class AVFleet:
         counted_type: only vehicles inserted with this type are counted and may become AVs
             (a platoon's leader, for example, has its own type and is never an AV).
         dt: simulation step [s] (for the leader acceleration).
+        forks: lanes that split into two inside the next junction: lane id -> (lane length
+            [m], its internal lanes), see :meth:`i24sim.coupling.demand.Topology.forks`.
     """
 
     api: Any
@@ -88,6 +90,7 @@ class AVFleet:
     chosen: int = 0
     leader_changes: list[tuple[float, str, str, str, float, float]] = field(default_factory=list)
     dt: float = 0.1
+    forks: dict[str, tuple[float, tuple[str, ...]]] = field(default_factory=dict)
     _last_leader: dict[str, tuple[str, float, float]] = field(default_factory=dict)
     _lane_info: dict[str, dict[str, tuple[float, bool]]] = field(default_factory=dict)
     _bound: tuple | None = None
@@ -147,28 +150,32 @@ class AVFleet:
         lane_info = self._lane_info
         inv_dt = 1.0 / self.dt if self.dt > 0 else 0.0
         min_gap = self.min_gap
+        forks = self.forks
         for i, vid in enumerate(self.ids):
             lane = get_lane(vid)
             info = lane_info[vid].get(lane)
             if info is None:
                 info = self._describe_lane(vid, lane)
-            x[i] = info[0] + get_pos(vid)
+            pos = get_pos(vid)
+            x[i] = info[0] + pos
             must_change[i] = info[1]
             v[i] = get_speed(vid)
             lid, dist = get_leader(vid, LEADER_LOOKAHEAD_M) or ("", 0.0)
+            gap = dist + min_gap if lid else np.inf
+            if lane in forks:
+                lid, gap = self._fork_leader(vid, lane, pos, lid, gap)
             prev = last.get(vid)
             if lid:
                 leaders[i] = lid
-                gap = s[i] = dist + min_gap
+                s[i] = gap
                 speed = v_l[i] = get_speed(lid)
                 if prev is not None and prev[0] == lid and inv_dt:
                     a_l[i] = (speed - prev[2]) * inv_dt
                 else:
                     a_l[i] = get_accel(lid)
-                last[vid] = (lid, gap, speed)
             else:
-                gap = speed = np.inf
-                last[vid] = ("", gap, speed)
+                speed = np.inf
+            last[vid] = (lid, gap, speed)
             if prev is not None and prev[0] != lid:
                 self.leader_changes.append((t, vid, prev[0], lid, prev[1], gap))
         return Observation(list(self.ids), x, v, s, v_l, a_l, leaders, must_change)
@@ -191,6 +198,33 @@ class AVFleet:
                 pick(name) for name in ("getLaneID", "getLanePosition", "getSpeed", "getLeader")
             ) + (veh.getAcceleration,)
         return self._bound
+
+    def _fork_leader(
+        self, vid: str, lane: str, pos: float, lid: str, gap: float
+    ) -> tuple[str, float]:
+        """The nearer of ``getLeader``'s leader and any vehicle on the fork's internal lanes.
+
+        Where one lane splits into two (the start of a 5th lane), SUMO's ``getLeader`` stops
+        reporting a vehicle on the sibling internal lane a few metres into the junction, but
+        the two internal lanes still overlap there: an AV whose leader stopped on the other
+        branch drove into it (a junction collision in the lane-change study). So ahead of a
+        fork every vehicle on its internal lanes counts as a leader candidate; ``gap`` [m] is
+        bumper to bumper, like ``getLeader``'s distance plus minGap.
+        """
+        length, vias = self.forks[lane]
+        remaining = length - pos
+        if remaining > LEADER_LOOKAHEAD_M:
+            return lid, gap
+        veh = self.api.vehicle
+        on_lane = self.api.lane.getLastStepVehicleIDs
+        for via in vias:
+            for other in on_lane(via):
+                if other == vid or other == lid:
+                    continue
+                candidate = remaining + veh.getLanePosition(other) - veh.getLength(other)
+                if candidate < gap:
+                    lid, gap = other, max(candidate, 0.0)
+        return lid, gap
 
     def _describe_lane(self, vid: str, lane: str) -> tuple[float, bool]:
         """Mainline offset [m] of ``lane``'s edge and whether ``lane`` fails ``vid``'s route.

@@ -139,6 +139,7 @@ def run_simulation(
         eligible_routes=eligible,
         counted_type=HUMAN_TYPE,
         dt=dt,
+        forks=topo.forks(),
     )
     controller = TwoLayerController(
         controller_params(scenario), variant=scenario.controller.variant, dt=dt

@@ -132,6 +132,7 @@ def write_study(results: Path, out_dir: Path | None = None) -> tuple[Path, Path]
     summary = summarize_study(table)
     cols = cell_columns(table)
     out_dir = Path(out_dir or results.parent)
+    out_dir.mkdir(parents=True, exist_ok=True)
     labels = [_label(r, cols) for _, r in summary.iterrows()]
     fig, axes = plt.subplots(
         1,

@@ -232,3 +232,40 @@ def test_benchmark_plumbing(tmp_path):
     assert result.vehicle_steps > 0 and result.loop_vehicle_steps > 0
     assert result.avs > 0
     assert list(tmp_path.glob("i24sim-bench-*")) == []  # temporary folders are removed
+
+
+def test_fork_internal_lanes_count_as_leaders(paired):
+    """Ahead of a lane fork, vehicles on both internal lanes are leader candidates.
+
+    SUMO's getLeader drops a vehicle on the sibling branch a few metres into the junction,
+    where the two internal lanes still overlap; the fleet adds those vehicles itself. Checked
+    against FCD geometry: gap = (lane length - AV pos) + leader pos - leader length.
+    """
+    from i24sim.coupling.demand import Topology
+    from i24sim.sumo_net.info import summarize
+
+    coord = default_coordinate()
+    forks = Topology(coord, summarize(coord).ramps).forks()
+    assert len(forks) == 4  # the four places where lane 0 splits (a 5th lane starts)
+    via_of = {via: lane for lane, (_, vias) in forks.items() for via in vias}
+    cmd = pd.read_parquet(paired / "controlled" / "commands.parquet")
+    fcd = pd.read_parquet(paired / "controlled" / "fcd.parquet")
+    fcd["t"] = (fcd.timestep_time * 10).round().astype(int)
+    state = fcd[["t", "vehicle_id", "vehicle_lane", "vehicle_pos"]]
+    rows = (
+        cmd[cmd.leader != ""]
+        .assign(t=(cmd.time * 10).round().astype(int))
+        .merge(state, left_on=["t", "id"], right_on=["t", "vehicle_id"])
+        .merge(state, left_on=["t", "leader"], right_on=["t", "vehicle_id"], suffixes=("", "_l"))
+    )
+    at_fork = rows[rows.vehicle_lane.isin(forks) & rows.vehicle_lane_l.isin(via_of)]
+    at_fork = at_fork[at_fork.vehicle_lane_l.map(via_of) == at_fork.vehicle_lane]
+    assert len(at_fork) >= 5
+    length = at_fork.vehicle_lane.map(lambda lane: forks[lane][0])
+    expected = length - at_fork.vehicle_pos + at_fork.vehicle_pos_l - 5.0
+    np.testing.assert_allclose(at_fork.s, np.maximum(expected, 0.0), atol=0.05)
+    # Some of these leaders were on the branch the AV did not take (SUMO's getLeader would
+    # not have reported them): the AV's next internal lane differs from the leader's.
+    took = state[state.vehicle_lane.isin(via_of)].groupby("vehicle_id").vehicle_lane.first()
+    other_branch = at_fork.vehicle_lane_l != at_fork.id.map(took)
+    assert other_branch.any()

@@ -64,5 +64,8 @@ def test_write_study_and_cli(tmp_path, capsys):
     text = md.read_text()
     assert "lane_change_model=LC2013 | 5 | +10.00 ±" in text and png.stat().st_size > 10_000
     assert main(["study", "lane-change", str(tmp_path)]) == 0
+    out = tmp_path / "new" / "folder"  # --out need not exist
+    assert main(["study", "lane-change", str(tmp_path), "--out", str(out)]) == 0
+    assert (out / "lane_change_study.md").exists() and (out / "lane_change_study.png").exists()
     assert main(["study", "lane-change", str(tmp_path / "nothing")]) == 2
     assert "no batch results table" in capsys.readouterr().err

@@ -12,6 +12,7 @@ gap the AV had when cut in on, and collisions.
 from __future__ import annotations
 
 import math
+import textwrap
 from pathlib import Path
 
 import numpy as np
@@ -134,10 +135,11 @@ def write_study(results: Path, out_dir: Path | None = None) -> tuple[Path, Path]
     out_dir = Path(out_dir or results.parent)
     out_dir.mkdir(parents=True, exist_ok=True)
     labels = [_label(r, cols) for _, r in summary.iterrows()]
+    ticks = [textwrap.fill(label, 48) for label in labels]
     fig, axes = plt.subplots(
         1,
         2,
-        figsize=(13, max(3.0, 0.45 * len(summary) + 1.5)),
+        figsize=(13, max(3.0, 0.75 * len(summary) + 1.5)),
         sharey=True,
         constrained_layout=True,
     )
@@ -157,8 +159,8 @@ def write_study(results: Path, out_dir: Path | None = None) -> tuple[Path, Path]
         )
     axes[0].axvline(0, color="0.5", lw=0.8)
     axes[0].axvline(9.84, color="tab:red", ls=":", lw=1, label="paper, lane-change model")
-    axes[0].set_xlabel("MPG gain of mixed autonomy over the human baseline [%] (95 % CI)")
-    axes[0].legend(fontsize=8)
+    axes[0].set_xlabel("MPG gain over the human baseline [%]\n(mean, 95 % CI over seeds)")
+    axes[0].legend(fontsize=8, loc="upper center", bbox_to_anchor=(0.5, -0.18), ncol=3)
     axes[1].errorbar(
         summary["cut_ins_per_av_hour"],
         y,
@@ -167,8 +169,8 @@ def write_study(results: Path, out_dir: Path | None = None) -> tuple[Path, Path]
         color="tab:purple",
         capsize=3,
     )
-    axes[1].set_xlabel("cut-ins into AV gaps per AV-hour (95 % CI)")
-    axes[0].set_yticks(y, labels, fontsize=8)
+    axes[1].set_xlabel("cut-ins into AV gaps per AV-hour\n(mean, 95 % CI over seeds)")
+    axes[0].set_yticks(y, ticks, fontsize=8)
     for ax in axes:
         ax.grid(alpha=0.3)
     png = out_dir / "lane_change_study.png"

@@ -4,7 +4,9 @@ The controlled run writes its SUMO inputs (``run.sumocfg``, routes, detectors, b
 its folder. The reference replays exactly that configuration with the ``sumo`` binary, with the
 same outputs (FCD, detectors, statistics, lane changes), in a copy of the folder, so the ratio
 measures what the libsumo loop adds: stepping from Python, AV observation and actuation, the
-controller and the TSE.
+controller and the TSE. A third timing, libsumo stepping the same configuration with nothing
+else in the loop (``python -m i24sim.coupling.bench CONFIG N_STEPS``), separates the library's
+own cost from the loop's.
 """
 
 from __future__ import annotations

@@ -6,7 +6,9 @@ same outputs (FCD, detectors, statistics, lane changes), in a copy of the folder
 measures what the libsumo loop adds: stepping from Python, AV observation and actuation, the
 controller and the TSE. A third timing, libsumo stepping the same configuration with nothing
 else in the loop (``python -m i24sim.coupling.bench CONFIG N_STEPS``), separates the library's
-own cost from the loop's.
+own cost from the loop's; a fourth, libsumo stepping while reading the AVs' state the way the
+fleet does and nothing else (``... CONFIG N_STEPS EVERY``), is the floor of any Python loop
+that observes every ``EVERY``-th vehicle each step.
 """
 
 from __future__ import annotations
@@ -46,6 +48,8 @@ class BenchResult:
             so its traffic, and the work per step, differs slightly from the reference's).
         stepping_wall_s: libsumo stepping the same configuration with nothing else in the
             loop [s] (the library's own cost against the binary).
+        observing_wall_s: libsumo stepping it while observing every ``av_every``-th vehicle
+            with the fleet's getters, no controller, no commands [s] (the floor of the loop).
         repeat: how many (loop, stepping, sumo) triples were timed, alternately.
         ratios: loop / sumo of each triple.
     """
@@ -58,6 +62,7 @@ class BenchResult:
     avs: int
     loop_vehicle_steps: int
     stepping_wall_s: float = math.nan
+    observing_wall_s: float = math.nan
     repeat: int = 1
     ratios: tuple[float, ...] = ()
 
@@ -80,6 +85,8 @@ class BenchResult:
             "libsumo_vs_sumo": round(self.loop_in_sumo_s / self.sumo_wall_s, 3),
             "stepping_wall_s": round(self.stepping_wall_s, 2),
             "stepping_vs_sumo": round(self.stepping_wall_s / self.sumo_wall_s, 3),
+            "observing_wall_s": round(self.observing_wall_s, 2),
+            "observing_vs_sumo": round(self.observing_wall_s / self.sumo_wall_s, 3),
             "real_time_factor_loop": round(self.simulated_s / self.loop_wall_s, 2),
             "real_time_factor_sumo": round(self.simulated_s / self.sumo_wall_s, 2),
             "vehicle_steps": self.vehicle_steps,
@@ -98,15 +105,18 @@ def _copy_inputs(run_dir: Path, tmp: str) -> Path:
     return Path(tmp) / "run.sumocfg"
 
 
-def libsumo_stepping(run_dir: Path, n_steps: int) -> float:
-    """Wall time [s] of libsumo stepping a run's configuration ``n_steps`` times, nothing else.
+def libsumo_stepping(run_dir: Path, n_steps: int, observe_every: int = 0) -> float:
+    """Wall time [s] of libsumo stepping a run's configuration ``n_steps`` times.
 
-    Runs in its own process (libsumo is one simulation per process) on a copy of the inputs.
+    Nothing else in the loop, or, with ``observe_every > 0``, observing every
+    ``observe_every``-th inserted vehicle each step exactly as the fleet does. Runs in its
+    own process (libsumo is one simulation per process) on a copy of the inputs.
     """
     with tempfile.TemporaryDirectory(prefix="i24sim-bench-") as tmp:
         config = _copy_inputs(run_dir, tmp)
+        args = [str(config), str(n_steps), str(observe_every)]
         done = subprocess.run(
-            [sys.executable, "-m", "i24sim.coupling.bench", str(config), str(n_steps)],
+            [sys.executable, "-m", "i24sim.coupling.bench", *args],
             check=True,
             capture_output=True,
             text=True,
@@ -139,17 +149,19 @@ def vehicle_updates(statistics: Path) -> int:
 def benchmark(scenario: Scenario, repeat: int = 3, work_dir: Path | None = None) -> BenchResult:
     """Time the controlled run and plain ``sumo`` on its exported configuration.
 
-    Three timings, alternately ``repeat`` times, medians reported (single timings of the
+    Four timings, alternately ``repeat`` times, medians reported (single timings of the
     same run vary by 10-20 % on a shared machine): the controlled run, libsumo stepping its
-    exported configuration with nothing else in the loop, and the ``sumo`` binary on it.
+    exported configuration with nothing else in the loop, libsumo stepping it while only
+    observing the AVs, and the ``sumo`` binary on it.
     """
-    loop, in_sumo, stepping, ref, ratios = [], [], [], [], []
+    loop, in_sumo, stepping, observing, ref, ratios = [], [], [], [], [], []
     for _ in range(max(1, repeat)):
         with tempfile.TemporaryDirectory(prefix="i24sim-bench-", dir=work_dir) as tmp:
             out = run_pair(scenario, Path(tmp) / "run", PairOptions(kinds=("controlled",)))
             summary = load_summary(out / "controlled")
             n_steps = round(summary["simulated_s"] / summary["step_s"])
             stepping.append(libsumo_stepping(out / "controlled", n_steps))
+            observing.append(libsumo_stepping(out / "controlled", n_steps, summary["av_every"]))
             sumo_wall, updates = plain_sumo(out / "controlled")
             loop_updates = vehicle_updates(out / "controlled" / "statistics.xml")
         loop.append(summary["wall_s"])
@@ -165,22 +177,49 @@ def benchmark(scenario: Scenario, repeat: int = 3, work_dir: Path | None = None)
         avs=summary["avs"],
         loop_vehicle_steps=loop_updates,
         stepping_wall_s=float(np.median(stepping)),
+        observing_wall_s=float(np.median(observing)),
         repeat=len(ratios),
         ratios=tuple(ratios),
     )
 
 
-def _step_only(config: str, n_steps: int) -> float:
-    """libsumo: start ``config``, step ``n_steps`` times, close; wall time [s]."""
+def _step_only(config: str, n_steps: int, observe_every: int = 0) -> float:
+    """libsumo: start ``config``, step ``n_steps`` times, close; wall time [s].
+
+    With ``observe_every > 0`` every ``observe_every``-th inserted human is observed each step
+    through :meth:`AVFleet.observe` (five getters per vehicle), but keeps the human type and
+    SUMO's default speed and lane-change modes and is never commanded, so the traffic is the
+    reference's. Not observed: the lane-fork leader check (it needs the network).
+    """
     import libsumo
 
+    from .fleet import AVFleet
+    from .sumo_files import HUMAN_TYPE
+
+    fleet = AVFleet(
+        api=libsumo,
+        offsets={},
+        every=observe_every,
+        av_type=HUMAN_TYPE,
+        speed_mode=31,  # SUMO's default speed mode
+        lane_change_mode=1621,  # SUMO's default lane-change mode
+        min_gap=0.0,
+        route_lanes={},
+        counted_type=HUMAN_TYPE,
+    )
     t0 = time.perf_counter()
     libsumo.start(["sumo", "-c", config])
-    for _ in range(n_steps):
+    for k in range(1, n_steps + 1):
         libsumo.simulationStep()
+        if observe_every:
+            fleet.admit(libsumo.simulation.getDepartedIDList())
+            fleet.drop(libsumo.simulation.getArrivedIDList())
+            if fleet.ids:
+                fleet.observe(k * fleet.dt)
     libsumo.close()
     return time.perf_counter() - t0
 
 
-if __name__ == "__main__":  # python -m i24sim.coupling.bench CONFIG N_STEPS
-    print(f"{_step_only(sys.argv[1], int(sys.argv[2])):.6f}")
+if __name__ == "__main__":  # python -m i24sim.coupling.bench CONFIG N_STEPS [OBSERVE_EVERY]
+    every = int(sys.argv[3]) if len(sys.argv) > 3 else 0
+    print(f"{_step_only(sys.argv[1], int(sys.argv[2]), every):.6f}")

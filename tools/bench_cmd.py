@@ -109,6 +109,10 @@ def _bench_run(args: argparse.Namespace) -> int:
         f"({result['stepping_vs_sumo']:.3f} x sumo: the library's own cost)"
     )
     print(
+        f"  libsumo stepping + AV observation only: {result['observing_wall_s']:7.1f} s wall "
+        f"({result['observing_vs_sumo']:.3f} x sumo: the floor of a Python loop)"
+    )
+    print(
         f"  ratio loop / sumo: {result['ratio']:.3f} (pairs: "
         f"{', '.join(f'{r:.3f}' for r in result['ratios'])}; {result['vehicle_steps']:,} "
         "vehicle-steps)"

@@ -50,8 +50,10 @@ class BenchResult:
             loop [s] (the library's own cost against the binary).
         observing_wall_s: libsumo stepping it while observing every ``av_every``-th vehicle
             with the fleet's getters, no controller, no commands [s] (the floor of the loop).
-        repeat: how many (loop, stepping, sumo) triples were timed, alternately.
-        ratios: loop / sumo of each triple.
+        observed_avs: vehicles the observation-only timing observed (its traffic is the
+            reference's, so about ``avs``).
+        repeat: how many rounds of the four timings were run, alternately.
+        ratios: loop / sumo of each round.
     """
 
     simulated_s: float
@@ -63,6 +65,7 @@ class BenchResult:
     loop_vehicle_steps: int
     stepping_wall_s: float = math.nan
     observing_wall_s: float = math.nan
+    observed_avs: int = 0
     repeat: int = 1
     ratios: tuple[float, ...] = ()
 
@@ -94,6 +97,7 @@ class BenchResult:
             "vehicle_steps_per_s_loop": round(self.loop_vehicle_steps / self.loop_wall_s),
             "vehicle_steps_per_s_sumo": round(self.vehicle_steps / self.sumo_wall_s),
             "avs": self.avs,
+            "observed_avs": self.observed_avs,
         }
 
 
@@ -105,12 +109,13 @@ def _copy_inputs(run_dir: Path, tmp: str) -> Path:
     return Path(tmp) / "run.sumocfg"
 
 
-def libsumo_stepping(run_dir: Path, n_steps: int, observe_every: int = 0) -> float:
+def libsumo_stepping(run_dir: Path, n_steps: int, observe_every: int = 0) -> tuple[float, int]:
     """Wall time [s] of libsumo stepping a run's configuration ``n_steps`` times.
 
     Nothing else in the loop, or, with ``observe_every > 0``, observing every
     ``observe_every``-th inserted vehicle each step exactly as the fleet does. Runs in its
-    own process (libsumo is one simulation per process) on a copy of the inputs.
+    own process (libsumo is one simulation per process) on a copy of the inputs. Returns
+    (wall [s], vehicles observed).
     """
     with tempfile.TemporaryDirectory(prefix="i24sim-bench-") as tmp:
         config = _copy_inputs(run_dir, tmp)
@@ -121,7 +126,8 @@ def libsumo_stepping(run_dir: Path, n_steps: int, observe_every: int = 0) -> flo
             capture_output=True,
             text=True,
         )
-        return float(done.stdout.split()[-1])
+        wall, observed = done.stdout.split()[-2:]
+        return float(wall), int(observed)
 
 
 def plain_sumo(run_dir: Path) -> tuple[float, int]:
@@ -160,8 +166,9 @@ def benchmark(scenario: Scenario, repeat: int = 3, work_dir: Path | None = None)
             out = run_pair(scenario, Path(tmp) / "run", PairOptions(kinds=("controlled",)))
             summary = load_summary(out / "controlled")
             n_steps = round(summary["simulated_s"] / summary["step_s"])
-            stepping.append(libsumo_stepping(out / "controlled", n_steps))
-            observing.append(libsumo_stepping(out / "controlled", n_steps, summary["av_every"]))
+            stepping.append(libsumo_stepping(out / "controlled", n_steps)[0])
+            wall, observed = libsumo_stepping(out / "controlled", n_steps, summary["av_every"])
+            observing.append(wall)
             sumo_wall, updates = plain_sumo(out / "controlled")
             loop_updates = vehicle_updates(out / "controlled" / "statistics.xml")
         loop.append(summary["wall_s"])
@@ -178,13 +185,14 @@ def benchmark(scenario: Scenario, repeat: int = 3, work_dir: Path | None = None)
         loop_vehicle_steps=loop_updates,
         stepping_wall_s=float(np.median(stepping)),
         observing_wall_s=float(np.median(observing)),
+        observed_avs=observed,
         repeat=len(ratios),
         ratios=tuple(ratios),
     )
 
 
-def _step_only(config: str, n_steps: int, observe_every: int = 0) -> float:
-    """libsumo: start ``config``, step ``n_steps`` times, close; wall time [s].
+def _step_only(config: str, n_steps: int, observe_every: int = 0) -> tuple[float, int]:
+    """libsumo: start ``config``, step ``n_steps`` times, close; (wall [s], vehicles observed).
 
     With ``observe_every > 0`` every ``observe_every``-th inserted human is observed each step
     through :meth:`AVFleet.observe` (five getters per vehicle), but keeps the human type and
@@ -217,9 +225,10 @@ def _step_only(config: str, n_steps: int, observe_every: int = 0) -> float:
             if fleet.ids:
                 fleet.observe(k * fleet.dt)
     libsumo.close()
-    return time.perf_counter() - t0
+    return time.perf_counter() - t0, fleet.chosen
 
 
 if __name__ == "__main__":  # python -m i24sim.coupling.bench CONFIG N_STEPS [OBSERVE_EVERY]
     every = int(sys.argv[3]) if len(sys.argv) > 3 else 0
-    print(f"{_step_only(sys.argv[1], int(sys.argv[2]), every):.6f}")
+    wall, observed = _step_only(sys.argv[1], int(sys.argv[2]), every)
+    print(f"{wall:.6f} {observed}")

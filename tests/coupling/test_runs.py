@@ -230,6 +230,7 @@ def test_benchmark_plumbing(tmp_path):
     assert 0 < d["loop_own_share"] < 1
     assert 0 < result.stepping_wall_s < math.inf
     assert 0 < result.observing_wall_s < math.inf
+    assert result.observed_avs > 0  # the observation-only floor really observed vehicles
     assert result.vehicle_steps > 0 and result.loop_vehicle_steps > 0
     assert result.avs > 0
     assert list(tmp_path.glob("i24sim-bench-*")) == []  # temporary folders are removed

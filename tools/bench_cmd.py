@@ -17,14 +17,15 @@ def register(sub: argparse._SubParsersAction) -> None:
         "run",
         help="controlled run vs plain sumo on the same exported configuration",
         description="Runs the controlled (mixed-autonomy) simulation of SCENARIO through the "
-        "libsumo loop, then plain `sumo -c run.sumocfg` on the same inputs with the same "
-        "outputs, and prints the ratio, real-time factors and vehicle-steps per second.",
+        "libsumo loop, then, on the same inputs with the same outputs, libsumo stepping alone, "
+        "libsumo stepping while only observing the AVs, and plain `sumo -c run.sumocfg`; "
+        "prints the ratio, real-time factors and vehicle-steps per second.",
     )
     run.add_argument("scenario", type=Path, nargs="?", default=Path("scenarios/i24_moderate.toml"))
     run.add_argument("--horizon", type=float, help="override simulation.horizon_s [s]")
     run.add_argument("--set", dest="overrides", action="append", default=[], metavar="KEY=VALUE")
     run.add_argument(
-        "--repeat", type=int, default=3, help="timed (loop, sumo) pairs; medians are reported"
+        "--repeat", type=int, default=3, help="rounds of the four timings; medians are reported"
     )
     run.add_argument("--json", action="store_true", help="print one JSON object")
     run.set_defaults(func=_bench_run)

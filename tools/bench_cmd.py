@@ -123,6 +123,11 @@ def _bench_run(args: argparse.Namespace) -> int:
         f"work (observation, controller, TSE); libsumo's own time / plain sumo: "
         f"{result['libsumo_vs_sumo']:.3f}"
     )
+    extra = result["vehicle_steps_loop"] / result["vehicle_steps"] - 1.0
+    print(
+        f"  the controlled traffic itself: {100 * extra:+.1f} % vehicle-steps against the "
+        "reference's human traffic"
+    )
     return 0
 
 

@@ -25,9 +25,10 @@ COMMANDS = list(_commands(build_parser()))
 
 def test_every_command_is_listed():
     top = {c[0] for c in COMMANDS if len(c) == 1}
-    assert top == {"net", "run", "scenario", "score", "report", "batch", "study", "paper-table",
-                   "bench"}  # fmt: skip
+    assert top == {"net", "run", "scenario", "score", "report", "validate", "batch", "study",
+                   "paper-table", "bench"}  # fmt: skip
     assert ("bench", "congestion") in COMMANDS and ("study", "platoon-ablation") in COMMANDS
+    assert ("study", "effects") in COMMANDS
 
 
 @pytest.mark.parametrize("command", COMMANDS, ids=lambda c: " ".join(c) or "i24sim")

@@ -9,7 +9,8 @@ import pandas as pd
 import pytest
 
 from i24sim.tools.cli import main
-from i24sim.tools.report.study import mean_ci, summarize_study, t975, write_study
+from i24sim.tools.report.stats import mean_ci, t975
+from i24sim.tools.report.study import summarize_study, write_study
 
 
 def test_mean_ci_student_t():

@@ -31,19 +31,15 @@ from typing import Any
 import pandas as pd
 
 from i24sim.coupling.executor import Job, run_job
-from i24sim.coupling.run_folder import JOB, SCORE, SCORE_VEHICLES, RunFolder
+from i24sim.coupling.run_folder import JOB, MAINLINE, SCORE, SCORE_VEHICLES, RunFolder
 from i24sim.scenarios.schema import AV, TSE, Control, Scenario, scenario_from_dict
 from i24sim.scenarios.sweep import RunSpec, Sweep, expand
 from i24sim.tools.report.common import MIN_DISTANCE_KM, mpg_by_id, same_vehicles_mpg, score_run
+from i24sim.tools.report.validation import cached_real_drives, default_real_drives, validate_run
 from i24sim.tools.scoring.results import pct_change
 
-#: A batch folder: the results table (parquet and CSV), the sweep, a folder of run folders and
-#: one of the failures' records.
-RESULTS_TABLE = "results.parquet"
-RESULTS_CSV = "results.csv"
-SWEEP_RECORD = "sweep.json"
-RUNS_DIR = "runs"
-FAILURES_DIR = "failures"
+from .folder import FAILURES_DIR, RESULTS_CSV, RESULTS_TABLE, RUNS_DIR, SWEEP_RECORD
+
 #: What the worker calls on a finished run (in the child process, see :func:`execute`).
 SCORE_IN_PLACE = "i24sim.tools.batch.engine:score_in_place"
 
@@ -55,6 +51,43 @@ METRICS = (
     "distance_km_mean",
     "vehicles",
     "time_s_total",
+)
+#: Traffic metrics of one run kept in the results table (:mod:`i24sim.tools.scoring.traffic`).
+TRAFFIC_METRICS = (
+    "through_vehicles",
+    "travel_time_mean_s",
+    "travel_time_median_s",
+    "travel_time_p95_s",
+    "vht_h",
+    "vkt_km",
+    "delay_h",
+    "delay_per_km_s",
+    "throughput_vph",
+    "pre_breakdown_vphpl",
+    "discharge_vphpl",
+    "queue_max_extent_m",
+    "queue_minutes",
+    "speed_std_spacetime_ms",
+    "speed_std_vehicle_ms",
+    "neighbour_behind_vs_ahead_pct",
+)
+#: Results-table columns of the validation values: ``validation_<anchor key>``.
+VALIDATION_PREFIX = "validation_"
+#: Metrics whose change over the baseline the results table gives as ``gain_<metric>_pct``.
+GAIN_METRICS = (
+    "mpg_mean",
+    "mpg_fleet",
+    "av_mpg_mean",
+    "distance_km_mean",
+    "arrived",
+    "travel_time_mean_s",
+    "travel_time_p95_s",
+    "vht_h",
+    "delay_h",
+    "throughput_vph",
+    "queue_max_extent_m",
+    "speed_std_spacetime_ms",
+    "speed_std_vehicle_ms",
 )
 SUMMARY_KEYS = (
     "inserted",
@@ -128,14 +161,21 @@ def score_in_place(folder: Path) -> None:
     """Score a finished run's FCD into ``score.json`` and ``score_vehicles.parquet``.
 
     Called in the child, after the simulation; vehicles under :data:`MIN_DISTANCE_KM` are left
-    out of the means.
+    out of the means. ``score.json`` also holds the run's traffic metrics (travel time, delay,
+    throughput, queue, speed variability: :func:`i24sim.tools.scoring.traffic.run_traffic`).
     """
     run = RunFolder(folder)
-    warmup_s = float(run.json(JOB)["scenario"]["simulation"]["warmup_s"])  # the job's scenario
+    scenario = run.json(JOB)["scenario"]  # the job's scenario
+    warmup_s = float(scenario["simulation"]["warmup_s"])
     score = score_run(run.path, warmup_s)
-    run.file(SCORE).write_text(
-        json.dumps({**score.to_dict(), "min_distance_km": MIN_DISTANCE_KM}, indent=1)
-    )
+    record = {**score.to_dict(), "min_distance_km": MIN_DISTANCE_KM}
+    if run.has(MAINLINE):  # a network run: its traffic and its validation values
+        real_dir = default_real_drives()
+        real = cached_real_drives(real_dir) if real_dir is not None else None
+        validation = validate_run(run.path, warmup_s, str(scenario["demand"]["level"]), real)
+        record["traffic"] = validation.traffic.to_dict()
+        record["validation"] = validation.values()
+    run.file(SCORE).write_text(json.dumps(record, indent=1))
     score.vehicles.to_parquet(run.file(SCORE_VEHICLES), index=False)
 
 
@@ -343,6 +383,12 @@ def _metrics(prefix: str, result: dict[str, Any] | None) -> dict[str, Any]:
             name = f"{prefix}{group + '_' if group else ''}{m}"
             value = source.get(m) if source else None
             row[name] = math.nan if value is None else value
+    traffic = score.get("traffic") or {}
+    for k in TRAFFIC_METRICS:
+        value = traffic.get(k)
+        row[f"{prefix}{k}"] = math.nan if value is None else value
+    for k, value in (score.get("validation") or {}).items():
+        row[f"{prefix}{VALIDATION_PREFIX}{k}"] = math.nan if value is None else value
     summary = (result or {}).get("summary", {})
     for k in SUMMARY_KEYS:
         row[f"{prefix}{k}"] = summary.get(k, math.nan)
@@ -379,6 +425,7 @@ def results_table(p: Plan, runs_dir: Path, fail_dir: Path) -> pd.DataFrame:
         row.update(
             {
                 "seed": spec.seed,
+                "level": spec.scenario.demand.level,
                 "scenario_hash": spec.scenario.hash,
                 "run": own,
                 "baseline_run": base,
@@ -392,7 +439,7 @@ def results_table(p: Plan, runs_dir: Path, fail_dir: Path) -> pd.DataFrame:
         row.update(_metrics("baseline_", r_base))
         if r_own and r_base and own != base:
             row["baseline_av_mpg_mean"] = _same_vehicles_mpg(runs_dir / own, runs_dir / base)
-        for m in ("mpg_mean", "mpg_fleet", "av_mpg_mean", "distance_km_mean"):
+        for m in GAIN_METRICS:
             own_value, base_value = row.get(m, math.nan), row.get(f"baseline_{m}", math.nan)
             row[f"gain_{m}_pct"] = pct_change(own_value, base_value)
         rows.append(row)

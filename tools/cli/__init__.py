@@ -23,6 +23,7 @@ COMMAND_MODULES: tuple[str, ...] = (
     "i24sim.tools.cli.scenario",
     "i24sim.tools.cli.score",
     "i24sim.tools.cli.report",
+    "i24sim.tools.cli.validate",
     "i24sim.tools.cli.batch",
     "i24sim.tools.cli.study",
     "i24sim.tools.cli.paper",

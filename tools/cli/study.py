@@ -25,6 +25,27 @@ def register(sub: argparse._SubParsersAction) -> None:
     lc.add_argument("results", type=Path, help="batch folder or its results.parquet/.csv")
     lc.add_argument("--out", type=Path, help="output folder (default: next to the results)")
     lc.set_defaults(func=_lane_change)
+    ef = kinds.add_parser(
+        "effects",
+        help="per cell: MPG, travel time, delay, throughput, queue, speed std with 95 %% CIs",
+        description="""Reads the results table of any `i24sim batch` and writes effects.md and
+        effects.csv next to it (or into --out): the change of mixed autonomy over its human
+        baseline, mean over seeds with 95 %% Student-t intervals.""",
+    )
+    ef.add_argument("results", type=Path, help="batch folder or its results.parquet/.csv")
+    ef.add_argument("--out", type=Path, help="output folder (default: next to the results)")
+    ef.set_defaults(func=_effects)
+    va = kinds.add_parser(
+        "validation",
+        help="a batch's validation tables: each I-24 fact over seeds, per cell",
+        description="""Reads the results table of any network `i24sim batch` (whose scoring
+        stores each run's validation values) and writes validation.md and validation.csv next
+        to it (or into --out): per cell, the mean over seeds with 95 %% intervals, seeds in
+        band and the verdict of each fact, human-driven and mixed autonomy.""",
+    )
+    va.add_argument("results", type=Path, help="batch folder or its results.parquet/.csv")
+    va.add_argument("--out", type=Path, help="output folder (default: next to the results)")
+    va.set_defaults(func=_validation)
     ab = kinds.add_parser(
         "platoon-ablation",
         help="one factor at a time on the paper's platoon: many paper-table runs, one table",
@@ -60,6 +81,22 @@ def _platoon_ablation(args: argparse.Namespace) -> int:
                "workers": args.workers, "overrides": args.overrides}  # fmt: skip
     md, csv = run_ablation(spec, args.trajectories, args.out, options, run_table)
     print(f"wrote {md} and {csv}")
+    return 0
+
+
+def _effects(args: argparse.Namespace) -> int:
+    from i24sim.tools.report.effects import write_effects
+
+    md = write_effects(args.results, args.out)
+    print(md.read_text())
+    return 0
+
+
+def _validation(args: argparse.Namespace) -> int:
+    from i24sim.tools.report.validation import write_batch_validation
+
+    md = write_batch_validation(args.results, args.out)
+    print(md.read_text())
     return 0
 
 

@@ -32,6 +32,8 @@ LABELS = {"baseline": "Human-driven", "controlled": "Mixed autonomy"}
 #: hop) would dominate the paper's mean of per-vehicle MPG; with the platoon's lane changes, so
 #: would a vehicle that cut in shortly before the end or out shortly after the start.
 MIN_DISTANCE_KM = 1.0
+#: The folder of a report's figures in the pair folder.
+FIGURES_DIR = "figures"
 #: Colour scale of the time-space diagrams [m/s] (both panels share it).
 SPEED_RANGE = (0.0, 35.0)
 

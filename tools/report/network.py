@@ -42,8 +42,11 @@ from i24sim.tools.scoring.smoothness import (
     fuel_sampling_check,
     verdict,
 )
+from i24sim.tools.scoring.traffic import traffic_frame
 
+from .attribution import attribution_lines, fuel_attribution
 from .common import (
+    FIGURES_DIR,
     LABELS,
     MIN_DISTANCE_KM,
     SPEED_RANGE,
@@ -58,12 +61,13 @@ from .common import (
     score_run,
     signed,
 )
+from .costs import TRAFFIC_CAPTION, TRAFFIC_PNG, plot_traffic, traffic_lines
+from .validation import DRIVES_PNG, validate_pair
 from .waves import fcd_grid
 
 #: At most this many AV trajectories are drawn on a time-space diagram.
 MAX_AV_TRACES = 60
-#: The folder of the report's figures in the pair folder, and the figures.
-FIGURES_DIR = "figures"
+#: The report's figures (in :data:`~.common.FIGURES_DIR` of the pair folder).
 TIMESPACE_PNG = "timespace.png"
 GAPS_PNG = "gaps.png"
 DESIRED_SPEED_PNG = "desired_speed.png"
@@ -76,6 +80,9 @@ FIGURES = {
     DESIRED_SPEED_PNG: "One TSE snapshot: segment speeds, interpolated profile and the"
     " uniform-kernel desired speed (Fig. 3).",
     MPG_BY_ORDER_PNG: "MPG of each vehicle by insertion order, both runs.",
+    TRAFFIC_PNG: TRAFFIC_CAPTION,
+    DRIVES_PNG: "Probe drives of the human-driven run vs the real westbound drives: speed"
+    " traces over distance, speed and acceleration distributions (validation).",
 }
 _fmt = functools.partial(number, grouping=True)  # the report groups thousands: 3,821.91
 
@@ -472,6 +479,21 @@ def write_report(run_dir: Path, fuel: str = "paper") -> Path:
         )
     smooth_lines, smooth_json = smoothness_section(base, ctrl, warmup, fuel)
     lines += ["", *smooth_lines]
+    validation, validation_lines = validate_pair(run_dir)
+    traffic = {kind: validation[kind].traffic for kind in RUN_KINDS}
+    paths.append(plot_traffic(traffic, figures))
+    if (figures / DRIVES_PNG).exists():
+        paths.append(figures / DRIVES_PNG)
+    frames = {kind: traffic_frame(pair.run(kind).path) for kind in RUN_KINDS}
+    attribution = fuel_attribution(frames["baseline"], frames["controlled"], warmup)
+    lines += [
+        "",
+        *traffic_lines(traffic["baseline"], traffic["controlled"]),
+        "",
+        *attribution_lines(attribution),
+        "",
+        *validation_lines,
+    ]
     keys = [
         ("inserted", "inserted"),
         ("arrived", "arrived"),
@@ -508,6 +530,11 @@ def write_report(run_dir: Path, fuel: str = "paper") -> Path:
         lines += [f"![{path.stem}]({FIGURES_DIR}/{path.name})", "", FIGURES[path.name], ""]
     report = pair.file(REPORT)
     report.write_text("\n".join(lines) + "\n")
-    scores = {**{kind: runs[kind].score.to_dict() for kind in RUN_KINDS}, **smooth_json}
+    scores = {
+        **{kind: runs[kind].score.to_dict() for kind in RUN_KINDS},
+        **smooth_json,
+        "traffic": {kind: traffic[kind].to_dict() for kind in RUN_KINDS},
+        "fuel_attribution": attribution.to_dict(),
+    }
     pair.file(SCORES).write_text(json.dumps(scores, indent=1) + "\n")
     return report

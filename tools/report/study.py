@@ -11,81 +11,21 @@ gap the AV had when cut in on, and collisions.
 
 from __future__ import annotations
 
-import math
 import textwrap
 from pathlib import Path
 
 import numpy as np
 import pandas as pd
 
-from i24sim.tools.batch.engine import RESULTS_TABLE
+from i24sim.tools.batch.folder import RESULTS_TABLE
 
 from .common import number
+from .stats import cell_columns, mean_ci
 
 #: What the study writes next to the results table.
 STUDY_MD = "lane_change_study.md"
 STUDY_PNG = "lane_change_study.png"
 STUDY_CSV = "lane_change_study.csv"
-
-#: Two-sided 95 % Student-t quantiles t_{0.975, df} for df = 1..30 (beyond: 1.96).
-_T975 = (
-    12.706,
-    4.303,
-    3.182,
-    2.776,
-    2.571,
-    2.447,
-    2.365,
-    2.306,
-    2.262,
-    2.228,
-    2.201,
-    2.179,
-    2.160,
-    2.145,
-    2.131,
-    2.120,
-    2.110,
-    2.101,
-    2.093,
-    2.086,
-    2.080,
-    2.074,
-    2.069,
-    2.064,
-    2.060,
-    2.056,
-    2.052,
-    2.048,
-    2.045,
-    2.042,
-)
-
-#: Columns of a batch results table that are not swept parameters.
-_NOT_CELL = ("seed", "scenario_hash", "run", "baseline_run", "status", "error")
-
-
-def t975(df: int) -> float:
-    """Two-sided 95 % Student-t quantile for ``df`` degrees of freedom."""
-    return _T975[df - 1] if 1 <= df <= len(_T975) else 1.96
-
-
-def mean_ci(values: np.ndarray) -> tuple[float, float, int]:
-    """Mean, 95 % half-width (Student t over the finite values) and their count."""
-    v = np.asarray(values, float)
-    v = v[np.isfinite(v)]
-    n = len(v)
-    if n == 0:
-        return math.nan, math.nan, 0
-    if n == 1:
-        return float(v[0]), math.nan, 1
-    return float(v.mean()), t975(n - 1) * float(v.std(ddof=1)) / math.sqrt(n), n
-
-
-def cell_columns(table: pd.DataFrame) -> list[str]:
-    """The swept-parameter columns of a batch results table (dotted scenario keys)."""
-    return [c for c in table.columns if "." in c and c not in _NOT_CELL]
-
 
 def summarize_study(table: pd.DataFrame) -> pd.DataFrame:
     """One row per cell: gains with 95 % CIs, cut-in rate and gap, collisions, seeds."""

@@ -145,7 +145,11 @@ def wave_metrics(
             speeds.append(-dx / (lag * dt) * 3.6)
     wave = float("nan")
     if curves:
-        lag, best = _peak(np.nanmean(np.vstack(curves), axis=0), lo)
+        stacked = np.vstack(curves)
+        seen = np.isfinite(stacked).any(axis=0)  # lags no pair could measure stay NaN
+        pooled = np.full(stacked.shape[1], np.nan)
+        pooled[seen] = np.nanmean(stacked[:, seen], axis=0)
+        lag, best = _peak(pooled, lo)
         if best >= MIN_CORRELATION:
             wave = -dx / (lag * dt) * 3.6
     finite = speed[np.isfinite(speed)]
@@ -175,6 +179,21 @@ def fcd_grid(
     return (np.arange(nt) + 0.5) * dt, (np.arange(nx) + 0.5) * dx, grid
 
 
+def fcd_wave_metrics(
+    frame: pd.DataFrame, length: float, horizon: float, warmup_s: float
+) -> WaveMetrics:
+    """Wave diagnostics of mainline FCD rows on the 100 m x 10 s grid, pairs 500 m apart.
+
+    ``frame`` has ``x`` [m] and SUMO's ``timestep_time`` [s] and ``vehicle_speed`` [m/s]
+    columns (or the normalised ``time`` and ``speed``); cells before ``warmup_s`` are left out.
+    """
+    if "timestep_time" not in frame:
+        frame = frame.rename(columns={"time": "timestep_time", "speed": "vehicle_speed"})
+    t, x, grid = fcd_grid(frame, length, horizon)
+    keep = t >= warmup_s
+    return wave_metrics(t[keep], x, grid[keep], pair_step=5)
+
+
 def congestion_report(run_dir: Path, warmup_s: float) -> dict:
     """Stop-and-go diagnostics of one run folder (FCD grid and TSE segments), JSON-able.
 
@@ -191,9 +210,7 @@ def congestion_report(run_dir: Path, warmup_s: float) -> dict:
     )
     frame = frame[np.isfinite(frame["x"])]
     horizon = float(summary["simulated_s"])
-    t, x, grid = fcd_grid(frame, float(mainline["length_m"]), horizon)
-    keep = t >= warmup_s
-    fine = wave_metrics(t[keep], x, grid[keep], pair_step=5)
+    fine = fcd_wave_metrics(frame, float(mainline["length_m"]), horizon, warmup_s)
     tt, xs, seg = tse_grid(run.table(TSE))
     coarse = wave_metrics(tt[tt > warmup_s], xs, seg[tt > warmup_s])
     return {

@@ -1,0 +1,115 @@
+"""Effects with their costs: per cell of a batch, the mean change over seeds with 95 % intervals.
+
+For any sweep's results table (``i24sim batch``), each cell (one combination of the swept keys)
+gets, over its seeds, the mean and 95 % Student-t half-width of the change of mixed autonomy
+over its human baseline (same traffic, same seed) in fuel economy, travel time, delay,
+throughput, queue length and speed variability, side by side: a fuel gain is never reported
+without what it costs in time and vehicles delivered. ``i24sim study effects RESULTS``.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+
+from .stats import cell_columns, load_results, mean_ci
+
+EFFECTS_MD = "effects.md"
+EFFECTS_CSV = "effects.csv"
+
+
+@dataclass(frozen=True)
+class Effect:
+    """A change reported per cell: its results-table column and its label."""
+
+    column: str
+    label: str
+
+
+#: The headline effects, in the order the tables show them.
+EFFECTS: tuple[Effect, ...] = (
+    Effect("gain_mpg_mean_pct", "MPG (total)"),
+    Effect("gain_mpg_fleet_pct", "fleet MPG"),
+    Effect("gain_av_mpg_mean_pct", "MPG (AVs)"),
+    Effect("gain_travel_time_mean_s_pct", "travel time (mean)"),
+    Effect("gain_travel_time_p95_s_pct", "travel time (p95)"),
+    Effect("gain_delay_h_pct", "delay"),
+    Effect("gain_throughput_vph_pct", "throughput"),
+    Effect("gain_arrived_pct", "vehicles arrived"),
+    Effect("gain_queue_max_extent_m_pct", "longest queue"),
+    Effect("gain_speed_std_spacetime_ms_pct", "speed std (space-time)"),
+    Effect("gain_speed_std_vehicle_ms_pct", "speed std (per vehicle)"),
+)
+
+
+def summarize_effects(table: pd.DataFrame) -> pd.DataFrame:
+    """One row per cell: every :data:`EFFECTS` change as mean and 95 % half-width, seeds."""
+    cols = cell_columns(table)
+    groups = table.groupby(cols, sort=False, dropna=False) if cols else [((), table)]
+    rows = []
+    for key, group in groups:
+        key = key if isinstance(key, tuple) else (key,)
+        row: dict = dict(zip(cols, key, strict=True))
+        done = group[group["status"] == "done"]
+        row["seeds"] = len(done)
+        for e in EFFECTS:
+            values = done[e.column].to_numpy(float) if e.column in done else np.array([])
+            row[e.column], row[f"{e.column}_ci95"], _ = mean_ci(values)
+        for absolute in ("mpg_fleet", "travel_time_mean_s", "throughput_vph"):
+            for prefix in ("baseline_", ""):
+                col = f"{prefix}{absolute}"
+                row[col] = float(done[col].mean()) if col in done and len(done) else np.nan
+        row["collisions"] = int(done["collisions"].sum()) if "collisions" in done else 0
+        row["failed_runs"] = int((group["status"] != "done").sum())
+        rows.append(row)
+    return pd.DataFrame(rows)
+
+
+def ci_text(mean: float, half: float, digits: int = 1) -> str:
+    """``+1.2 ± 0.3`` (``--`` when undefined, no interval from one seed)."""
+    if not np.isfinite(mean):
+        return "--"
+    return f"{mean:+.{digits}f}" + (f" ± {half:.{digits}f}" if np.isfinite(half) else "")
+
+
+def effects_lines(summary: pd.DataFrame, cols: list[str]) -> list[str]:
+    """A markdown table: one row per cell, one column per effect (mean ± 95 % half-width, %)."""
+    head = " | ".join(e.label for e in EFFECTS)
+    lines = [
+        f"| cell | seeds | {head} | collisions |",
+        "|---|---:|" + "---:|" * len(EFFECTS) + "---:|",
+    ]
+    for _, row in summary.iterrows():
+        label = ", ".join(f"{c.split('.')[-1]}={row[c]}" for c in cols) or "all runs"
+        cells = " | ".join(ci_text(row[e.column], row[f"{e.column}_ci95"]) for e in EFFECTS)
+        lines.append(f"| {label} | {int(row.seeds)} | {cells} | {int(row.collisions)} |")
+    return lines
+
+
+def write_effects(results: Path, out_dir: Path | None = None) -> Path:
+    """Write ``effects.md`` and ``effects.csv`` for a batch's results table."""
+    table = load_results(results)
+    summary = summarize_effects(table)
+    cols = cell_columns(table)
+    source = Path(results)
+    out_dir = Path(out_dir or (source if source.is_dir() else source.parent))
+    out_dir.mkdir(parents=True, exist_ok=True)
+    lines = [
+        "# Effects of mixed autonomy, with their costs",
+        "",
+        f"From `{source}`: {len(table)} runs, {int((table['status'] == 'done').sum())} done."
+        " Each value is the change of mixed autonomy over the human-driven run of the same"
+        " traffic and seed [%], mean over seeds ± the 95 % Student-t half-width. Travel time,"
+        " delay, queue and speed variability: lower is better; MPG, throughput and vehicles"
+        " arrived: higher is better. Definitions: docs/validation.md.",
+        "",
+        *effects_lines(summary, cols),
+        "",
+    ]
+    md = out_dir / EFFECTS_MD
+    md.write_text("\n".join(lines))
+    summary.to_csv(out_dir / EFFECTS_CSV, index=False)
+    return md

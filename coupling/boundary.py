@@ -29,7 +29,9 @@ def boundary_series(
     """Times [s] (from the simulation start) and speed limits [m/s] of the replay."""
     duration = max(horizon_s - boundary.start_s, boundary.update_s)
     if boundary.series == "synthetic":
-        t, v = synthetic_leader(boundary.severity, duration, seed, dt=boundary.update_s)
+        t, v = synthetic_leader(boundary.severity, duration, seed, dt=boundary.update_s,
+                                cruise_ms=boundary.cruise_ms or None,
+                                mean_interval_s=boundary.interval_s or None)  # fmt: skip
     else:
         path = Path(boundary.series)
         if not path.is_absolute() and source:

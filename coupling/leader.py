@@ -15,6 +15,7 @@ that does not increase, a gap in time, a negative speed).
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from dataclasses import dataclass
 from pathlib import Path
@@ -218,7 +219,13 @@ WANDER_TIME_S = 30.0  # [s] correlation time of the cruise-speed wander
 
 
 def synthetic_leader(
-    severity: str, duration_s: float, seed: int, dt: float = 0.1
+    severity: str,
+    duration_s: float,
+    seed: int,
+    dt: float = 0.1,
+    *,
+    cruise_ms: float | None = None,
+    mean_interval_s: float | None = None,
 ) -> tuple[np.ndarray, np.ndarray]:
     """A seeded stop-and-go leader series on a step of ``dt`` [s].
 
@@ -233,6 +240,8 @@ def synthetic_leader(
         duration_s: last time of the series [s].
         seed: random seed.
         dt: step [s].
+        cruise_ms: the speed between slowdowns instead of the severity's [m/s].
+        mean_interval_s: the mean time between slowdowns instead of the severity's [s].
 
     Returns:
         ``(t, v)``: ``t = 0, dt, ..., duration_s`` [s] and speed [m/s] (>= 0).
@@ -242,6 +251,10 @@ def synthetic_leader(
             f"severity = {severity!r} (must be one of {', '.join(SYNTHETIC_PROFILES)})"
         )
     prof = SYNTHETIC_PROFILES[severity]
+    if cruise_ms is not None:
+        prof = dataclasses.replace(prof, cruise_ms=float(cruise_ms))
+    if mean_interval_s is not None:
+        prof = dataclasses.replace(prof, mean_interval_s=float(mean_interval_s))
     rng = np.random.default_rng([seed, list(SYNTHETIC_PROFILES).index(severity)])
     n = int(round(duration_s / dt)) + 1
     t = np.arange(n) * dt

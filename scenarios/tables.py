@@ -137,6 +137,14 @@ class Boundary:
         1.0, lo=0.1, hi=9.0, unit="m/s^2", doc="fastest rise of the replayed speed limit"
     )
     min_speed_ms: float = _f(1.0, lo=0.1, hi=40.0, unit="m/s", doc="floor of replayed speeds")
+    cruise_ms: float = _f(
+        0.0, lo=0.0, hi=40.0, unit="m/s",
+        doc="synthetic series: speed between slowdowns (0: the severity's)",
+    )  # fmt: skip
+    interval_s: float = _f(
+        0.0, lo=0.0, hi=3600.0, unit="s",
+        doc="synthetic series: mean time between slowdowns (0: the severity's)",
+    )  # fmt: skip
 
 
 @dataclass(frozen=True)
@@ -441,6 +449,8 @@ class Scenario:
 #: leader sensing), a scenario at the default is a different simulation and has a new hash.
 _ADDED_KEYS: dict[tuple[str, str], Any] = {
     ("av", "first_index"): 0,
+    ("boundary", "cruise_ms"): 0.0,
+    ("boundary", "interval_s"): 0.0,
     ("av", "actuation"): "instant",
     ("av", "actuation_lag_s"): 0.5,
     ("av", "jerk_limit"): 0.0,

@@ -128,6 +128,17 @@ def test_synthetic_severities_order_speed_and_stops():
     assert slow["heavy"] > slow["light"]
 
 
+def test_synthetic_overrides_change_only_their_parameter():
+    _, base = synthetic_leader("heavy", 3000.0, 3)
+    _, same = synthetic_leader("heavy", 3000.0, 3, cruise_ms=13.0, mean_interval_s=75.0)
+    assert np.array_equal(base, same)  # the severity's own values: the same series
+    _, slow = synthetic_leader("heavy", 3000.0, 3, cruise_ms=9.0)
+    assert np.percentile(slow, 90) < np.percentile(base, 90) - 3.0
+    _, rare = synthetic_leader("heavy", 3000.0, 3, mean_interval_s=300.0)
+    stops = [count_slowdowns(v, 5.0) for v in (base, rare)]
+    assert stops[1] < stops[0] / 2
+
+
 def test_count_slowdowns_uses_hysteresis():
     ramp = np.concatenate([np.linspace(30, 24, 20), np.linspace(24, 30, 20)])  # a 6 m/s dip
     assert count_slowdowns(np.tile(ramp, 3), 5.0) == 3

@@ -16,8 +16,10 @@ from i24sim.tools.report.validation import (
     Anchor,
     Row,
     Validation,
+    summarize_batch,
     table_lines,
     verdict,
+    write_batch_validation,
 )
 from i24sim.tools.scoring.energy import fuel_rate
 
@@ -143,3 +145,30 @@ def test_effects_mean_and_student_t_interval_per_cell():
     assert s.loc["a", "collisions"] == 3
     assert ci_text(12.0, half) == f"+12.0 ± {half:.1f}" and ci_text(math.nan, 1.0) == "--"
     assert ci_text(3.0, math.nan) == "+3.0"
+
+
+# ---- a batch's validation over seeds -------------------------------------------------------
+def test_batch_validation_mean_interval_seeds_in_band_and_verdict(tmp_path):
+    rows = []
+    for seed, wave in enumerate([16.0, 18.0, 26.0], 1):  # the third seed is out of its band
+        row = {"demand.level": "heavy", "level": "heavy", "seed": seed, "status": "done"}
+        for prefix in ("", "baseline_"):
+            row[f"{prefix}validation_wave_speed_kmh"] = wave
+            row[f"{prefix}validation_ks_speed"] = 0.5
+            row[f"{prefix}validation_real_ks_speed"] = 0.1
+        rows.append(row)
+    table = pd.DataFrame(rows)
+    s = summarize_batch(table)
+    wave = s[(s["key"] == "wave_speed_kmh") & (s["run"] == "human-driven")].iloc[0]
+    assert wave["mean"] == pytest.approx(20.0) and wave["seeds"] == 3
+    assert wave["ci95"] == pytest.approx(t975(2) * np.std([16, 18, 26], ddof=1) / math.sqrt(3))
+    assert wave["seeds_in_band"] == 2 and wave["verdict"] == "pass"
+    ks = s[(s["key"] == "ks_speed") & (s["run"] == "mixed autonomy")].iloc[0]
+    assert ks["verdict"] == "info" and ks["real"] == pytest.approx(0.1)
+    missing = s[(s["key"] == "discharge_vphpl")].iloc[0]
+    assert missing["verdict"] == "n/a" and missing["seeds"] == 0
+    table.to_parquet(tmp_path / "results.parquet")
+    md = write_batch_validation(tmp_path).read_text()
+    assert "## level=heavy (level `heavy`): human-driven" in md
+    assert "| wave (front) speed, upstream | km/h | 14.0-24.0 | 20.0 ± " in md
+    assert "| 2/3 | pass |" in md

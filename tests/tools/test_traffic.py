@@ -218,17 +218,14 @@ def test_no_breakdown():
 
 
 # ---- (5) queue --------------------------------------------------------------------------------
-def test_queue_head_moves_upstream():
-    length, rate = 5000.0, 1.0  # the queue's upstream edge moves upstream at 1 m/s
-
-    def edge(t):
-        return 4000.0 - rate * t
-
-    t = np.arange(0.0, 660.0)
-    xs = np.array([x for x in np.arange(0.0, length, 10.0) if not 500 <= x < 600])
+def _field(length, horizon, slow, hole=(0.0, 0.0)):
+    """Rows every 10 m (none in ``hole``) and 1 s; ``slow(t, x)``: 3 m/s there, else 25."""
+    t = np.arange(0.0, horizon)
+    xs = np.arange(5.0, length, 10.0)
+    xs = xs[(xs < hole[0]) | (xs >= hole[1])]
     tt, xx = np.meshgrid(t, xs, indexing="ij")
-    speed = np.where((xx >= edge(tt)) & (tt < 600.0), 3.0, 25.0)
-    field = pd.DataFrame(
+    speed = np.where(slow(tt, xx), 3.0, 25.0)
+    return pd.DataFrame(
         {
             "time": tt.ravel(),
             "id": [f"p{int(x)}" for x in xx.ravel()],
@@ -239,6 +236,15 @@ def test_queue_head_moves_upstream():
             "x": xx.ravel(),
         }
     )
+
+
+def test_queue_head_moves_upstream():
+    length, rate = 5000.0, 1.0  # the queue's upstream edge moves upstream at 1 m/s
+
+    def edge(t):
+        return 4000.0 - rate * t
+
+    field = _field(length, 660.0, lambda t, x: (x >= edge(t)) & (t < 600.0), hole=(500.0, 600.0))
     # A slow cell with only two rows is no queue.
     lone = pd.DataFrame(
         {
@@ -272,25 +278,6 @@ def test_queue_head_moves_upstream():
     assert m.queue_max_extent_m == q["extent_m"].max()
     assert 3.0 < QUEUE_SPEED_MS < 25.0
     assert m.first_slow_km == 0.0  # the queue starts at the downstream end
-
-
-def _field(length, horizon, slow):
-    """Rows every 10 m and 1 s; ``slow(t, x)`` True where the speed is 3 m/s (else 25)."""
-    t = np.arange(0.0, horizon)
-    xs = np.arange(5.0, length, 10.0)
-    tt, xx = np.meshgrid(t, xs, indexing="ij")
-    speed = np.where(slow(tt, xx), 3.0, 25.0)
-    return pd.DataFrame(
-        {
-            "time": tt.ravel(),
-            "id": [f"p{int(x)}" for x in xx.ravel()],
-            "type": "human",
-            "speed": speed.ravel(),
-            "acceleration": 0.0,
-            "lane": "e_0",
-            "x": xx.ravel(),
-        }
-    )
 
 
 def test_downstream_queue_spans_wave_gaps_but_not_a_merge_breakdown():

@@ -26,6 +26,7 @@ import numpy as np
 import pandas as pd
 
 from i24sim.coupling.leader import SLOWDOWN_DROP_MS, load_circles_csv
+from i24sim.tools.scoring.results import json_number
 from i24sim.tools.scoring.traffic import QUEUE_SPEED_MS, STRETCH_X
 
 DRIVE_STEP_S = 1.0  # [s] the FCD step: real drives are averaged onto it
@@ -472,12 +473,7 @@ class DriveComparison:
         def clean(value):
             if isinstance(value, dict):
                 return {k: clean(x) for k, x in value.items()}
-            if isinstance(value, (bool, np.bool_)):
-                return bool(value)
-            if isinstance(value, (int, np.integer)):
-                return int(value)
-            value = float(value)
-            return value if math.isfinite(value) else None
+            return json_number(value)
 
         return clean(
             {

@@ -15,7 +15,7 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
-from .stats import cell_columns, load_results, mean_ci
+from .stats import cell_columns, load_results, mean_ci, output_dir
 
 EFFECTS_MD = "effects.md"
 EFFECTS_CSV = "effects.csv"
@@ -94,9 +94,7 @@ def write_effects(results: Path, out_dir: Path | None = None) -> Path:
     table = load_results(results)
     summary = summarize_effects(table)
     cols = cell_columns(table)
-    source = Path(results)
-    out_dir = Path(out_dir or (source if source.is_dir() else source.parent))
-    out_dir.mkdir(parents=True, exist_ok=True)
+    source, out_dir = Path(results), output_dir(results, out_dir)
     lines = [
         "# Effects of mixed autonomy, with their costs",
         "",

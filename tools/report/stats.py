@@ -80,3 +80,11 @@ def load_results(results: Path) -> pd.DataFrame:
     if not results.exists():
         raise ReportError(f"{results}: no results table (run `i24sim batch` first)")
     return pd.read_parquet(results) if results.suffix == ".parquet" else pd.read_csv(results)
+
+
+def output_dir(results: Path, out_dir: Path | None = None) -> Path:
+    """Where a study of ``results`` writes: ``out_dir``, or the batch folder (made if needed)."""
+    source = Path(results)
+    out = Path(out_dir or (source if source.is_dir() else source.parent))
+    out.mkdir(parents=True, exist_ok=True)
+    return out

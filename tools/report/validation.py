@@ -33,6 +33,7 @@ from i24sim.coupling.run_folder import (
     PairFolder,
     RunFolder,
 )
+from i24sim.tools.scoring.results import json_number
 from i24sim.tools.scoring.traffic import (
     BREAKDOWN_SPEED_MS,
     WINDOW_S,
@@ -51,7 +52,7 @@ from .drives import (
     plot_drives,
     probe_drives,
 )
-from .stats import cell_columns, load_results, mean_ci
+from .stats import cell_columns, load_results, mean_ci, output_dir
 from .waves import fcd_wave_metrics
 
 #: Where the real westbound drives are looked for when no folder is given: ``$I24SIM_SHARED``
@@ -147,8 +148,8 @@ class Row:
             "label": a.label,
             "unit": a.unit,
             "band": list(a.band) if a.band else None,
-            "value": _finite(self.value),
-            "real": _finite(self.real),
+            "value": json_number(self.value),
+            "real": json_number(self.real),
             "verdict": self.verdict,
             "source": a.source,
             "note": self.note,
@@ -172,8 +173,8 @@ class Validation:
 
     def values(self) -> dict[str, float | None]:
         """The simulated value of every anchor by key, and the real drives' as ``real_<key>``."""
-        out = {r.anchor.key: _finite(r.value) for r in self.rows}
-        out.update({f"real_{r.anchor.key}": _finite(r.real) for r in self.rows
+        out = {r.anchor.key: json_number(r.value) for r in self.rows}
+        out.update({f"real_{r.anchor.key}": json_number(r.real) for r in self.rows
                     if np.isfinite(r.real)})  # fmt: skip
         return out
 
@@ -186,10 +187,6 @@ class Validation:
             "failed": len(self.failed),
             "drives": self.comparison.to_dict() if self.comparison is not None else None,
         }
-
-
-def _finite(value: float) -> float | None:
-    return float(value) if value is not None and np.isfinite(value) else None
 
 
 def default_real_drives() -> Path | None:
@@ -487,9 +484,7 @@ def write_batch_validation(results: Path, out_dir: Path | None = None) -> Path:
     table = load_results(results)
     summary = summarize_batch(table)
     cols = cell_columns(table)
-    source = Path(results)
-    out_dir = Path(out_dir or (source if source.is_dir() else source.parent))
-    out_dir.mkdir(parents=True, exist_ok=True)
+    source, out_dir = Path(results), output_dir(results, out_dir)
     lines = [
         "# Validation against the real I-24 corridor, over seeds",
         "",

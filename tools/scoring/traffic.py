@@ -52,6 +52,7 @@ import pyarrow.parquet as pq
 from i24sim.coupling.run_folder import FCD, MAINLINE, RunFolder
 from i24sim.sumo_net.coordinate import x_from_offsets
 from i24sim.tools.scoring.energy import FuelModel, fuel_rate, grams_to_gallons, mpg
+from i24sim.tools.scoring.results import json_number
 
 __all__ = [
     "BREAKDOWN_SPEED_MS",
@@ -204,9 +205,9 @@ class TrafficMetrics:
                 continue
             if name == "neighbours":
                 for key, item in value.items():
-                    out[f"neighbour_{key}"] = _scalar(item)
+                    out[f"neighbour_{key}"] = json_number(item)
             else:
-                out[name] = _scalar(value)
+                out[name] = json_number(value)
         return out
 
     def tables(self) -> dict[str, pd.DataFrame]:
@@ -216,16 +217,6 @@ class TrafficMetrics:
             "throughput": self.throughput,
             "queue": self.queue,
         }
-
-
-def _scalar(value) -> int | float | None:
-    """A Python int or float, None for NaN."""
-    if isinstance(value, bool | np.bool_):
-        return int(value)
-    if isinstance(value, int | np.integer):
-        return int(value)
-    value = float(value)
-    return None if math.isnan(value) else value
 
 
 # ---- reading --------------------------------------------------------------------------------

@@ -110,6 +110,8 @@ def test_a_shifted_speed_at_constant_speed_is_all_speed_mix():
     a = fuel_attribution(base, ctrl, warmup_s=0.0)
     assert a.speed_mix_share == pytest.approx(1.0)
     assert a.smoothness_share == pytest.approx(0.0, abs=1e-12)
+    assert a.speed_mix_pct == pytest.approx(a.fuel_saving_pct) and a.fuel_saving_pct > 0
+    assert a.smoothness_pct == pytest.approx(0.0, abs=1e-9)
     assert a.speed_time_share.loc[30.0, "human-driven"] == pytest.approx(0.5)
     assert a.speed_time_share.loc[20.0, "mixed autonomy"] == pytest.approx(1.0)
 

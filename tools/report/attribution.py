@@ -45,6 +45,9 @@ class Attribution:
             the saving.
         speed_mix_share: share of the saving explained by the speed mix alone.
         smoothness_share: the rest (1 - speed_mix_share).
+        speed_mix_pct: the speed mix's part of the saving, in % of the human-driven fuel.
+        smoothness_pct: the rest, in % of the human-driven fuel (the two add up to
+            ``fuel_saving_pct``).
         speed_time_share: share of vehicle-time in 5-m/s bins, both runs.
     """
 
@@ -54,6 +57,8 @@ class Attribution:
     regions: pd.DataFrame
     speed_mix_share: float
     smoothness_share: float
+    speed_mix_pct: float
+    smoothness_pct: float
     speed_time_share: pd.DataFrame
 
     def to_dict(self) -> dict:
@@ -64,6 +69,8 @@ class Attribution:
             "vht_change_pct": self.vht_change_pct,
             "speed_mix_share": self.speed_mix_share,
             "smoothness_share": self.smoothness_share,
+            "speed_mix_pct": self.speed_mix_pct,
+            "smoothness_pct": self.smoothness_pct,
             "regions": self.regions.reset_index().to_dict(orient="records"),
         }
 
@@ -140,13 +147,16 @@ def fuel_attribution(
     def pct(new: float, old: float) -> float:
         return 100.0 * (new / old - 1.0) if old else np.nan
 
+    fuel_b = float(b["fuel_g"].sum())
     return Attribution(
-        fuel_saving_pct=100.0 * saved / b["fuel_g"].sum(),
+        fuel_saving_pct=100.0 * saved / fuel_b,
         distance_change_pct=pct(c["dist_m"].sum(), b["dist_m"].sum()),
         vht_change_pct=pct(c["hours"].sum(), b["hours"].sum()),
         regions=regions,
         speed_mix_share=float(mix_share),
         smoothness_share=float(1.0 - mix_share),
+        speed_mix_pct=100.0 * (fuel_b - fuel_mix) / fuel_b,
+        smoothness_pct=100.0 * (fuel_mix - float(c["fuel_g"].sum())) / fuel_b,
         speed_time_share=share,
     )
 
@@ -156,13 +166,15 @@ def attribution_lines(a: Attribution) -> list[str]:
     lines = [
         "## Where the fuel saving comes from",
         "",
-        f"Fuel on the mainline after the warm-up: {a.fuel_saving_pct:+.2f} % saved by mixed"
-        f" autonomy, with {a.distance_change_pct:+.2f} % vehicle-km and {a.vht_change_pct:+.2f} %"
-        f" vehicle-hours. **{100 * a.speed_mix_share:.0f} %** of the saving is explained by the"
-        " speed mix alone (the mixed-autonomy traffic's distance per 1-m/s speed bin at the"
-        f" human-driven fuel per km of that bin), **{100 * a.smoothness_share:.0f} %** by"
-        " driving differently at the same speeds (smoother). Regions: 1 km x 5 min cells,"
-        f" congested below {CONGESTED_MS:g} m/s.",
+        f"Mixed autonomy uses {a.fuel_saving_pct:.2f} % less fuel on the mainline after the"
+        f" warm-up, with {a.distance_change_pct:+.2f} % vehicle-km and {a.vht_change_pct:+.2f} %"
+        f" vehicle-hours. Of that saving, the speed mix alone accounts for"
+        f" **{a.speed_mix_pct:+.2f} points** (the mixed-autonomy traffic's distance in each"
+        " 1-m/s speed bin, burned at the human-driven fuel per km of that bin; negative: its"
+        " speeds would cost more fuel if driven like the humans drive them) and driving"
+        f" differently at the same speeds, i.e. with less acceleration, for"
+        f" **{a.smoothness_pct:+.2f} points**. Regions: 1 km x 5 min cells, congested below"
+        f" {CONGESTED_MS:g} m/s in the human-driven and the mixed-autonomy run.",
         "",
         "| region | share of the saving | g/km human-driven | g/km mixed | veh-h human-driven |"
         " veh-h mixed |",

@@ -6,7 +6,7 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from i24sim.tools.report.waves import fcd_grid, tse_grid, wave_metrics
+from i24sim.tools.report.waves import _peak, fcd_grid, tse_grid, wave_metrics
 
 
 def _moving_waves(c_kmh, dx=100.0, dt=10.0, length=14_000.0, horizon=3600.0, seed=0):
@@ -58,3 +58,13 @@ def test_grids_from_tse_and_fcd():
     )
     _, _, g = fcd_grid(fcd, 200.0, 10.0, dx=100.0, dt=10.0)
     assert g.tolist() == [[15.0, 5.0]]
+
+
+def test_a_best_lag_at_the_end_of_the_range_is_no_wave():
+    falling = np.array([np.nan, 0.95, 0.9, 0.8, 0.6, 0.4, 0.2])  # best at the shortest lag
+    assert all(np.isnan(v) for v in _peak(falling, 3))
+    rising = np.array([0.0, 0.1, 0.2, 0.25, 0.28, 0.29])  # best at the longest lag, too low
+    assert all(np.isnan(v) for v in _peak(rising, 1))
+    inner = np.array([0.0, 0.2, 0.6, 0.9, 0.6, 0.2])
+    lag, best = _peak(inner, 1)
+    assert lag == pytest.approx(3.0) and best == pytest.approx(0.9)

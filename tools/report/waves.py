@@ -87,6 +87,7 @@ def _peak(r: np.ndarray, lo: int) -> tuple[float, float]:
     if not np.isfinite(masked).any():
         return float("nan"), float("nan")
     k = int(np.nanargmax(masked))
+    edge = k in (lo, len(r) - 1)  # a best lag at an end of the range is no travel time
     for j in range(max(lo, 1), len(r) - 1):
         if (
             np.isfinite(r[j - 1 : j + 2]).all()
@@ -94,8 +95,10 @@ def _peak(r: np.ndarray, lo: int) -> tuple[float, float]:
             and r[j] >= r[j - 1]
             and r[j] >= r[j + 1]
         ):
-            k = j
+            k, edge = j, False
             break
+    if edge:
+        return float("nan"), float("nan")
     lag = float(k)
     if 0 < k < len(r) - 1 and np.isfinite(r[k - 1]) and np.isfinite(r[k + 1]):
         curve = r[k - 1] - 2 * r[k] + r[k + 1]

@@ -161,8 +161,10 @@ def score_in_place(folder: Path) -> None:
     """Score a finished run's FCD into ``score.json`` and ``score_vehicles.parquet``.
 
     Called in the child, after the simulation; vehicles under :data:`MIN_DISTANCE_KM` are left
-    out of the means. ``score.json`` also holds the run's traffic metrics (travel time, delay,
-    throughput, queue, speed variability: :func:`i24sim.tools.scoring.traffic.run_traffic`).
+    out of the means. ``score.json`` also holds a network run's traffic metrics (travel time,
+    delay, throughput, queue, speed variability: :mod:`i24sim.tools.scoring.traffic`) and the
+    values of its validation table (:func:`i24sim.tools.report.validation.validate_run`, with
+    the real drives when a development checkout has them).
     """
     run = RunFolder(folder)
     scenario = run.json(JOB)["scenario"]  # the job's scenario

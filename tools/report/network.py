@@ -479,12 +479,12 @@ def write_report(run_dir: Path, fuel: str = "paper") -> Path:
         )
     smooth_lines, smooth_json = smoothness_section(base, ctrl, warmup, fuel)
     lines += ["", *smooth_lines]
-    validation, validation_lines = validate_pair(run_dir)
+    frames = {kind: traffic_frame(pair.run(kind).path) for kind in RUN_KINDS}
+    validation, validation_lines = validate_pair(run_dir, frames=frames)
     traffic = {kind: validation[kind].traffic for kind in RUN_KINDS}
     paths.append(plot_traffic(traffic, figures))
     if (figures / DRIVES_PNG).exists():
         paths.append(figures / DRIVES_PNG)
-    frames = {kind: traffic_frame(pair.run(kind).path) for kind in RUN_KINDS}
     attribution = fuel_attribution(frames["baseline"], frames["controlled"], warmup)
     lines += [
         "",

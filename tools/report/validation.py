@@ -269,6 +269,7 @@ def validate_run(
     real: list[Drive] | None = None,
     probes: int = PROBES,
     av_ids: list[str] | None = None,
+    frame: pd.DataFrame | None = None,
 ) -> Validation:
     """The validation table of one run folder (a human-driven baseline, usually).
 
@@ -280,9 +281,10 @@ def validate_run(
         probes: simulated probe drives sampled.
         av_ids: the AVs of the neighbour metric (default: the run's own; for a human-driven
             run, pass the mixed-autonomy run's, so the same vehicles are measured).
+        frame: the run's :func:`traffic_frame`, when the caller has read it already.
     """
     run = RunFolder(folder)
-    frame = traffic_frame(run.path)
+    frame = traffic_frame(run.path) if frame is None else frame
     length = float(run.json(MAINLINE)["length_m"])
     horizon = float(run.summary()["simulated_s"])
     if av_ids is None:
@@ -356,12 +358,17 @@ def table_lines(results: dict[str, Validation]) -> list[str]:
 
 
 def validate_pair(
-    run_dir: Path, real_dir: Path | None = None, *, kinds: tuple[str, ...] = RUN_KINDS
+    run_dir: Path,
+    real_dir: Path | None = None,
+    *,
+    kinds: tuple[str, ...] = RUN_KINDS,
+    frames: dict[str, pd.DataFrame] | None = None,
 ) -> tuple[dict[str, Validation], list[str]]:
     """Validate the runs of a pair folder (or one run folder); the markdown section's lines.
 
     Writes ``validation.json`` and ``figures/drives.png`` (when real drives are available) into
-    the pair folder. ``real_dir``: the real drives' folder (default :func:`default_real_drives`).
+    the pair folder. ``real_dir``: the real drives' folder (default :func:`default_real_drives`);
+    ``frames``: the runs' :func:`traffic_frame` by kind, when the caller has read them.
     """
     run_dir = Path(run_dir)
     pair = PairFolder(run_dir)
@@ -389,7 +396,9 @@ def validate_pair(
     if "controlled" in folders:
         vehicles = RunFolder(folders["controlled"]).table(VEHICLES, ["id", "av"])
         av_ids = vehicles.loc[vehicles["av"], "id"].tolist()
-    results = {k: validate_run(p, warmup, level, real, av_ids=av_ids) for k, p in folders.items()}
+    frames = frames or {}
+    results = {k: validate_run(p, warmup, level, real, av_ids=av_ids, frame=frames.get(k))
+               for k, p in folders.items()}  # fmt: skip
     labels = {"baseline": "human-driven", "controlled": "mixed autonomy"}
     named = {labels.get(k, k): v for k, v in results.items()}
     lines = [
@@ -408,6 +417,7 @@ def validate_pair(
                   " drives): the probe-vs-real rows are `n/a`."]  # fmt: skip
     figures = run_dir / FIGURES_DIR
     base = results.get("baseline") or next(iter(results.values()))
+    (figures / DRIVES_PNG).unlink(missing_ok=True)  # never leave another validation's figure
     if real and base.probes:
         figures.mkdir(exist_ok=True)
         title = f"{scenario['name']}: probe drives vs {len(real)} real westbound drives"

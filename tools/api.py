@@ -12,9 +12,12 @@
     score = api.score_run(run.path, scenario.simulation.warmup_s)
     print(score.groups["all"].mpg_fleet, score.groups["av"].mpg_fleet)
     api.write_report(pair)                                   # report.md and figures
+    traffic = api.run_traffic(run.path, warmup_s=600)       # travel time, delay, throughput
+    validation, lines = api.validate_pair(pair)              # the I-24 validation table
 
     table = api.paper_table(["synthetic:heavy"], "runs/pt", overrides=["platoon.followers=100"])
     results = api.run_batch(api.load_sweep("sweeps/penetration.toml"), "runs/batch")
+    api.write_effects("runs/batch")                          # changes with 95 % intervals
 
 Every name here is a stable entry point; the modules behind them may move. Simulations run in
 their own processes (libsumo allows one per process), so these calls work from a notebook.
@@ -46,11 +49,20 @@ from i24sim.scenarios.schema import load_scenario as _load_scenario
 from i24sim.scenarios.sweep import Sweep, load_sweep
 from i24sim.tools.batch.engine import run_batch
 from i24sim.tools.batch.paper import PaperTable, PaperTableOptions, make_paper_table
+from i24sim.tools.report.attribution import fuel_attribution
 from i24sim.tools.report.common import score_run
+from i24sim.tools.report.effects import summarize_effects, write_effects
 from i24sim.tools.report.network import write_report
+from i24sim.tools.report.validation import (
+    summarize_batch,
+    validate_pair,
+    validate_run,
+    write_batch_validation,
+)
 from i24sim.tools.scoring.fcd import read_fcd
 from i24sim.tools.scoring.results import ScoreResult
 from i24sim.tools.scoring.score import score_fcd
+from i24sim.tools.scoring.traffic import TrafficMetrics, run_traffic, traffic_frame, traffic_metrics
 
 __all__ = [
     "AV_STEPS",
@@ -68,7 +80,9 @@ __all__ = [
     "Scenario",
     "ScoreResult",
     "Sweep",
+    "TrafficMetrics",
     "describe_fields",
+    "fuel_attribution",
     "load_scenario",
     "load_sweep",
     "open_pair",
@@ -79,8 +93,17 @@ __all__ = [
     "run_batch",
     "run_one",
     "run_pair",
+    "run_traffic",
     "score_fcd",
     "score_run",
+    "summarize_batch",
+    "summarize_effects",
+    "traffic_frame",
+    "traffic_metrics",
+    "validate_pair",
+    "validate_run",
+    "write_batch_validation",
+    "write_effects",
     "write_report",
 ]
 

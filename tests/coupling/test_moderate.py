@@ -26,13 +26,22 @@ def test_demand_grows_with_level():
 
 
 @pytest.mark.parametrize(
-    ("name", "runs"),
-    [("penetration", 30), ("tse_quality", 180), ("lane_change", 90), ("lane_change_quick", 30)],
-)
-def test_shipped_sweeps_validate(name, runs):
+    ("name", "runs", "seeds"),
+    [("penetration", 30, 5), ("tse_quality", 180, 5), ("lane_change", 90, 5),
+     ("lane_change_quick", 30, 5), ("headline", 5, 5), ("levels", 15, 5), ("heavy", 3, 3)],
+)  # fmt: skip
+def test_shipped_sweeps_validate(name, runs, seeds):
     p = plan(load_sweep(SCENARIO_DIR / "sweeps" / f"{name}.toml"))
     assert len(p.runs) == runs
-    assert len({r.seed for r in p.runs}) == 5
+    assert len({r.seed for r in p.runs}) == seeds
+
+
+def test_the_levels_sweep_is_the_three_shipped_levels():
+    p = plan(load_sweep(SCENARIO_DIR / "sweeps" / "levels.toml"))
+    hashes = {r.scenario.hash for r in p.runs}
+    shipped = {load_scenario(SCENARIO_DIR / f"i24_{lv}.toml").hash
+               for lv in ("light", "moderate", "heavy")}  # fmt: skip
+    assert hashes == shipped
 
 
 @pytest.mark.sumo

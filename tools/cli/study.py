@@ -101,12 +101,8 @@ def _validation(args: argparse.Namespace) -> int:
 
 
 def _lane_change(args: argparse.Namespace) -> int:
-    from i24sim.tools.batch.engine import RESULTS_TABLE, BatchError
     from i24sim.tools.report.study import write_study
 
-    source = args.results / RESULTS_TABLE if args.results.is_dir() else args.results
-    if not source.exists():
-        raise BatchError(f"{source}: no batch results table (run `i24sim batch SWEEP` first)")
-    md, png = write_study(source, args.out)
+    md, png = write_study(args.results, args.out)
     print(f"wrote {md} and {png}")
     return 0

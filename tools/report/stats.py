@@ -78,7 +78,7 @@ def load_results(results: Path) -> pd.DataFrame:
     if results.is_dir():
         results = results / RESULTS_TABLE
     if not results.exists():
-        raise ReportError(f"{results}: no results table (run `i24sim batch` first)")
+        raise ReportError(f"{results}: no batch results table (run `i24sim batch SWEEP` first)")
     return pd.read_parquet(results) if results.suffix == ".parquet" else pd.read_csv(results)
 
 

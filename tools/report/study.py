@@ -20,7 +20,7 @@ import pandas as pd
 from i24sim.tools.batch.folder import RESULTS_TABLE
 
 from .common import number
-from .stats import cell_columns, mean_ci
+from .stats import cell_columns, load_results, mean_ci, output_dir
 
 #: What the study writes next to the results table.
 STUDY_MD = "lane_change_study.md"
@@ -71,14 +71,11 @@ def write_study(results: Path, out_dir: Path | None = None) -> tuple[Path, Path]
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    results = Path(results)
-    if results.is_dir():
-        results = results / RESULTS_TABLE
-    table = pd.read_parquet(results) if results.suffix == ".parquet" else pd.read_csv(results)
+    table = load_results(results)
     summary = summarize_study(table)
     cols = cell_columns(table)
-    out_dir = Path(out_dir or results.parent)
-    out_dir.mkdir(parents=True, exist_ok=True)
+    out_dir = output_dir(results, out_dir)
+    results = Path(results) / RESULTS_TABLE if Path(results).is_dir() else Path(results)
     labels = [_label(r, cols) for _, r in summary.iterrows()]
     ticks = [textwrap.fill(label, 48) for label in labels]
     fig, axes = plt.subplots(

@@ -11,7 +11,7 @@ vectorised over the AVs of a step (arrays of shape ``(n_av,)``).
 """
 
 from .baselines import FollowerStopper, PISaturation
-from .kernels import KERNELS, SpeedProfile, desired_speed, speed_profile
+from .kernels import KERNELS, ProfileVersions, SpeedProfile, desired_speed, speed_profile
 from .law import command_speed, gap_regulation, safety_speed, target_speed, time_gap
 from .params import ControllerParams
 from .protocol import (
@@ -38,6 +38,7 @@ __all__ = [
     "NoParams",
     "Observation",
     "PISaturation",
+    "ProfileVersions",
     "SpeedProfile",
     "TwoLayerController",
     "command_speed",

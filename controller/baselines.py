@@ -41,7 +41,7 @@ from typing import Any
 
 import numpy as np
 
-from .kernels import SpeedProfile
+from .kernels import ProfileVersions
 from .params import SPEED_CAP, WINDOW_LENGTH
 from .protocol import DESIRED_SPEED, BaseController, Observation, param
 
@@ -354,7 +354,7 @@ class FollowerStopper(_SternController):
     Params = FollowerStopperParams
     params: FollowerStopperParams
 
-    _profile: SpeedProfile | None = None  # the prepared TSE snapshot (None until the first)
+    _profiles: ProfileVersions | None = None  # every TSE snapshot (None until the first)
 
     def set_tse(self, x: np.ndarray, speed: np.ndarray) -> None:
         """Keep a TSE snapshot: segment centres [m] and speeds [m/s] (NaN = missing).
@@ -362,17 +362,21 @@ class FollowerStopper(_SternController):
         Raises:
             ValueError: for malformed segment arrays (the previous snapshot is kept).
         """
-        profile = SpeedProfile(x, speed)
-        profile.prepare(self.params.w)
+        if self._profiles is None:
+            self._profiles = ProfileVersions(self.params.w)
+        self._profiles.add(x, speed)
         super().set_tse(x, speed)
-        self._profile = profile
 
-    def desired_speed(self, x: np.ndarray, v: np.ndarray) -> np.ndarray:
+    def desired_speed(
+        self, x: np.ndarray, v: np.ndarray, profiles: np.ndarray | None = None
+    ) -> np.ndarray:
         """``U`` [m/s] per AV: from the TSE or fixed (see the class doc), in ``[0, v_max]``.
 
         Args:
             x: AV positions on the mainline [m] (NaN off the mainline).
             v: AV speeds [m/s] (the fallback).
+            profiles: the profile version each AV holds (``Observation.profile``; None: the
+                newest).
         """
         p = self.params
         x = np.asarray(x, dtype=float)
@@ -381,16 +385,18 @@ class FollowerStopper(_SternController):
             u = np.full(v.shape, p.u)
         else:
             u = v.copy()
-            profile = self._profile
             on_line = np.isfinite(x)
-            if profile is not None and not profile.empty and on_line.any():
-                mean = profile.window_mean(x[on_line], p.w)
+            if self._profiles is not None and on_line.any():
+                held = None if profiles is None else np.asarray(profiles)[on_line]
+                mean = self._profiles.evaluate(
+                    held, x[on_line], v[on_line], lambda prof, at: prof.window_mean(at, p.w)
+                )
                 u[on_line] = np.where(np.isfinite(mean), mean, v[on_line])
         return np.clip(u, 0.0, p.v_max)
 
     def step(self, obs: Observation) -> np.ndarray:
         """FollowerStopper commands [m/s] for the AVs of ``obs``, in ``[0, v_max]``."""
-        u = self.desired_speed(obs.x, obs.v)
+        u = self.desired_speed(obs.x, obs.v, obs.profile)
         self._v_des = u
         return follower_stopper_speed(obs.s, obs.v, obs.v_l, u, self.params)
 

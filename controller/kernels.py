@@ -32,6 +32,7 @@ exactly as in eq. (2), so every kernel returns ``c`` for a constant profile ``c`
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 
 import numpy as np
 
@@ -307,3 +308,71 @@ def desired_speed(
     _check_kernel(kernel)
     w = _check_window(w)
     return SpeedProfile(seg_x, seg_v).desired(x, w, kernel)
+
+
+class ProfileVersions:
+    """The speed profiles a fleet's AVs may hold, by version (the k-th one added is version k).
+
+    With a planner (``coupling/planner.py``) AVs can hold different profiles: one missed the
+    last broadcast, another dropped a stale one. The coupling says which version each AV holds
+    (``Observation.profile``: 0-based, -1 = none); versions no AV holds any more are forgotten.
+
+    Args:
+        w: window [m] to tabulate each profile's uniform kernel for (None: no table).
+    """
+
+    def __init__(self, w: float | None = None) -> None:
+        self.w = w
+        self._profiles: dict[int, SpeedProfile] = {}
+        self.newest = -1  # version of the newest profile [-]
+
+    def add(self, seg_x: np.ndarray, seg_v: np.ndarray) -> SpeedProfile:
+        """Add the next version (raises ``ValueError`` for malformed arrays, adding nothing)."""
+        profile = SpeedProfile(seg_x, seg_v)
+        if self.w is not None:
+            profile.prepare(self.w)
+        self.newest += 1
+        self._profiles[self.newest] = profile
+        for old in [k for k in self._profiles if k < self.newest - 1]:
+            if old not in self._held:
+                del self._profiles[old]
+        return profile
+
+    _held: frozenset[int] = frozenset()
+
+    @property
+    def current(self) -> SpeedProfile | None:
+        """The newest profile (None before the first)."""
+        return self._profiles.get(self.newest)
+
+    def evaluate(
+        self,
+        versions: np.ndarray | None,
+        x: np.ndarray,
+        fallback: np.ndarray,
+        value: Callable[[SpeedProfile, np.ndarray], np.ndarray],
+    ) -> np.ndarray:
+        """``value(profile, x)`` with each AV's own profile; ``fallback`` where it has none.
+
+        Args:
+            versions: version each AV holds (-1: none), or None: every AV holds the newest.
+            x: AV positions [m].
+            fallback: the result for AVs without a (non-empty) profile, e.g. their speed.
+            value: the quantity to compute from a profile at positions (e.g. eq. (2)).
+        """
+        if versions is None:
+            profile = self.current
+            return fallback if profile is None or profile.empty else value(profile, x)
+        versions = np.asarray(versions)
+        held = np.unique(versions)
+        self._held = frozenset(int(k) for k in held if k >= 0)
+        if held.size == 1:
+            profile = self._profiles.get(int(held[0]))
+            return fallback if profile is None or profile.empty else value(profile, x)
+        out = np.array(fallback, dtype=float, copy=True)
+        for k in held:
+            profile = self._profiles.get(int(k))
+            if profile is not None and not profile.empty:
+                mask = versions == k
+                out[mask] = value(profile, x[mask])
+        return out

@@ -2,7 +2,8 @@
 
 A controller is any object with
 
-- ``set_tse(x, speed)``: a newly published TSE snapshot (segment centres [m], speeds [m/s]);
+- ``set_tse(x, speed)``: a newly published TSE snapshot or planner profile (positions [m],
+  speeds [m/s]; the k-th call is profile version k, see ``Observation.profile``);
 - ``step(obs) -> np.ndarray``: the speed command [m/s] of every AV of :class:`Observation`;
 - ``diagnostics() -> Mapping[str, np.ndarray]`` (optional): per-AV values of the last step the
   coupling records or uses; the names it knows are :data:`DESIRED_SPEED` (recorded as
@@ -49,6 +50,11 @@ class Observation:
         v_l: sensed leader speed [m/s] (NaN without a leader).
         a_l: leader acceleration as the AV estimates it [m/s^2] (NaN without a leader).
         leaders: leader ids (``""`` without a leader).
+        profile: version of the speed profile each AV holds (the k-th :meth:`Controller.set_tse`
+            call is version k, 0-based; -1 = none, drive without a TSE), or None: every AV
+            holds the newest. Set when a planner delivers profiles with latency, loss or a
+            staleness limit (``coupling/planner.py``); :class:`~.kernels.ProfileVersions`
+            evaluates a quantity with each AV's own profile.
     """
 
     t: float
@@ -61,6 +67,7 @@ class Observation:
     v_l: np.ndarray
     a_l: np.ndarray
     leaders: Sequence[str]
+    profile: np.ndarray | None = None
 
 
 @runtime_checkable

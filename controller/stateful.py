@@ -7,7 +7,7 @@ from collections.abc import Sequence
 
 import numpy as np
 
-from .kernels import SpeedProfile
+from .kernels import ProfileVersions
 from .law import control_law, safety_speed
 from .params import ControllerParams
 from .protocol import DESIRED_SPEED, SAFETY_SPEED, Observation
@@ -140,7 +140,8 @@ class TwoLayerController:
     @property
     def has_tse(self) -> bool:
         """True when the current snapshot has at least one valid segment."""
-        return self._profile is not None and not self._profile.empty
+        profile = self._profiles.current
+        return profile is not None and not profile.empty
 
     @property
     def tracked_ids(self) -> tuple[str, ...]:
@@ -169,7 +170,8 @@ class TwoLayerController:
 
     def reset(self) -> None:
         """Forget the TSE snapshot and all per-AV memory (as freshly constructed)."""
-        self._profile: SpeedProfile | None = None
+        uniform = self._params.w if self._params.kernel == "uniform" else None
+        self._profiles = ProfileVersions(uniform)  # every TSE snapshot / planner profile
         self._ids: tuple[str, ...] = ()
         self._leader_ids: tuple[object, ...] | None = None
         self._last_v_des = np.empty(0)
@@ -187,14 +189,13 @@ class TwoLayerController:
         Raises:
             ValueError: for malformed segment arrays (the previous snapshot is kept).
         """
-        profile = SpeedProfile(seg_x, seg_v)
-        if self._params.kernel == "uniform":
-            profile.prepare(self._params.w)
-        self._profile = profile
+        self._profiles.add(seg_x, seg_v)
 
     def step(self, obs: Observation) -> np.ndarray:
         """Command speeds ``v_c`` [m/s] of eq. (5) for the AVs of one observation (the protocol)."""
-        return self.step_arrays(obs.ids, obs.x, obs.v, obs.s, obs.v_l, obs.a_l, obs.leaders)
+        return self.step_arrays(
+            obs.ids, obs.x, obs.v, obs.s, obs.v_l, obs.a_l, obs.leaders, obs.profile
+        )
 
     def diagnostics(self) -> dict[str, np.ndarray]:
         """``v_des`` (eqs. 2-3, after rate limiting) and ``v_fs`` (eq. 4) of the last step [m/s]."""
@@ -209,6 +210,7 @@ class TwoLayerController:
         v_l: np.ndarray,
         a_l: np.ndarray,
         leader_ids: Sequence[object] | None = None,
+        profiles: np.ndarray | None = None,
     ) -> np.ndarray:
         """Command speeds for all AVs of one step.
 
@@ -223,6 +225,8 @@ class TwoLayerController:
                 the authors' variant, which estimates it).
             leader_ids: optional leader id per AV (any hashable, e.g. ``""`` for none); the
                 authors' variant restarts its leader filter when it changes.
+            profiles: optional version of the speed profile each AV holds (the k-th
+                :meth:`set_tse` is version k, -1 = none: ``v_des = v``); None: the newest.
 
         Returns:
             ``v_c`` [m/s] of eq. (5), shape ``(n_av,)``, in ``[0, v_max]``.
@@ -245,11 +249,10 @@ class TwoLayerController:
 
         if ids != self._ids:
             self._rebind(ids)
-        profile = self._profile
-        if profile is None or profile.empty:
-            v_des = v
-        else:
-            v_des = profile.desired(x, self._params.w, self._params.kernel)
+        w, kernel = self._params.w, self._params.kernel
+        v_des = self._profiles.evaluate(
+            profiles, x, v, lambda profile, at: profile.desired(at, w, kernel)
+        )
 
         if not self._deviations:
             self._last_v_des = v_des

@@ -2,11 +2,12 @@
 
 Each step, in this order: ``simulationStep``; admit newly inserted vehicles (every n-th becomes
 an AV) and forget arrived ones; run the hooks; when a TSE interval closes, read the detectors
-and queue the snapshot; hand a newly published snapshot to the controller; observe all AVs,
-sense their leaders, compute all commands in one vectorised call of the controller
-(:mod:`i24sim.controller.protocol`), pass them through the actuation model and apply them.
-Everything that can be computed once (edge offsets, detector ids, segment centres) is computed
-before the loop.
+and queue the snapshot; observe all AVs; with a planner, record the probes' pings and run a due
+planner update; hand newly arrived profiles to the controller (without a planner a published
+snapshot is the profile, delivered at once: :mod:`.planner`); sense the AVs' leaders, compute
+all commands in one vectorised call of the controller (:mod:`i24sim.controller.protocol`),
+pass them through the actuation model and apply them. Everything that can be computed once
+(edge offsets, detector ids, segment centres) is computed before the loop.
 
 libsumo allows one simulation per process: :func:`run_simulation` is meant to run in a fresh
 process (see :mod:`i24sim.coupling.executor`).
@@ -35,6 +36,7 @@ from .actuation import Actuator
 from .control import make_controller
 from .errors import RunError
 from .fleet import AVFleet
+from .planner import Delivery, Pings, Planner, Profile, planner_rngs
 from .run_files import RunFiles
 from .sensing import LeaderSensor
 from .step_hook import StepHook
@@ -146,6 +148,16 @@ class _Run:
             forks=topo.forks(),
         )
         self.controller = make_controller(scenario, dt)
+        knobs = scenario.planner
+        ping_rng, loss_rng = planner_rngs(scenario.seed)
+        self.delivery = Delivery(knobs.latency_s, knobs.loss, knobs.max_age_s, loss_rng)
+        self.direct_profiles = 0  # snapshots sent as profiles without a planner
+        self.planner: Planner | None = None
+        self.pings: Pings | None = None
+        if knobs.period_s and self.every:
+            self.planner = Planner(knobs, topo.coord.length, scenario.tse.period_s,
+                                   scenario.tse.segment_length_m)  # fmt: skip
+            self.pings = Pings(knobs, ping_rng)
         self.sensor = LeaderSensor.from_scenario(scenario.av, dt, scenario.seed)
         self.actuator = Actuator.from_scenario(scenario.av, dt)
         self.trace = AVTrace()
@@ -160,9 +172,16 @@ class _Run:
         departed = api.simulation.getDepartedIDList()
         if departed:
             self.departures.append((t, departed))
+        fleet, pings = self.fleet, self.pings
         if self.every:
-            self.fleet.admit(departed)
-            self.fleet.drop(api.simulation.getArrivedIDList())
+            known = len(fleet.all_ids)
+            fleet.admit(departed)
+            arrived = api.simulation.getArrivedIDList()
+            fleet.drop(arrived)
+            if pings is not None:
+                new_avs = set(fleet.all_ids[known:])
+                pings.admit([v for v in departed if v not in new_avs])
+                pings.drop(set(arrived))
         for hook in hooks:
             hook.on_step(api, t)
         tse = self.tse
@@ -172,18 +191,53 @@ class _Run:
             occupancy = np.array([area.getLastIntervalOccupancy(d) for d in self.det_ids])
             tse.measure(t, speeds, occupancy)
         snap = tse.publish_due(t)
-        if snap is not None:
-            self.controller.set_tse(tse.x_center, snap.speed)
-        if self.fleet.ids:
-            self._control(k, t)
+        state = fleet.observe(t) if fleet.ids else None
+        # the observed state's time is t - dt, as FCD labels it
+        if pings is not None and pings.due(t - dt):
+            self._ping(t - dt, state)
+        self._plan(t, snap, state)
+        if state is not None:
+            self._control(k, t, state)
 
-    def _control(self, k: int, t: float) -> None:
-        """Observe, sense, command and actuate every AV (one vectorised call each)."""
-        state = self.fleet.observe(t)
+    def _ping(self, t: float, state) -> None:
+        """One round of probe pings at the observed time ``t`` [s]: the AVs, connected humans."""
+        pings = self.pings
+        if state is not None:
+            pings.add(t, state.ids, state.x, state.v, av=True)
+        if pings.probes:
+            veh, offsets = self.api.vehicle, self.fleet.offsets
+            x = [offsets.get(veh.getRoadID(v), np.nan) + veh.getLanePosition(v)
+                 for v in pings.probes]  # fmt: skip
+            speed = [veh.getSpeed(v) for v in pings.probes]
+            pings.add(t, pings.probes, np.array(x), np.array(speed), av=False)
+        pings.advance()
+
+    def _plan(self, t: float, snap, state) -> None:
+        """Publish a profile (the snapshot itself, or the planner's) and deliver arrivals."""
+        planner = self.planner
+        if planner is None:
+            if snap is not None:
+                self.delivery.publish(Profile(self.direct_profiles, t, self.tse.x_center,
+                                              snap.speed))  # fmt: skip
+                self.direct_profiles += 1
+        else:
+            if snap is not None:
+                planner.take(self.tse.x_center, snap)
+            if planner.due(t):
+                profile = planner.update(t, self.pings.recent(t, planner.asm.history_s))
+                if profile is not None:
+                    self.delivery.publish(profile)
+        slots = state.slots if state is not None else np.empty(0, dtype=np.int64)
+        for profile in self.delivery.arrivals(t, slots):
+            self.controller.set_tse(profile.x, profile.speed)
+
+    def _control(self, k: int, t: float, state) -> None:
+        """Sense, command and actuate every AV of ``state`` (one vectorised call each)."""
         sensed = self.sensor.sense(state)  # (s, v_l, a_l, leaders) as the sensors see them
         s_l, v_l, a_l, _ = sensed
-        # the observed state's time is t - dt, as FCD labels it
-        obs = Observation(t - self.dt, self.dt, state.ids, state.slots, state.x, state.v, *sensed)
+        held = self.delivery.held(t, state.slots)
+        obs = Observation(t - self.dt, self.dt, state.ids, state.slots, state.x, state.v, *sensed,
+                          profile=held)  # fmt: skip
         controller = self.controller
         v_law = np.asarray(controller.step(obs), dtype=float)
         needs_safety = self.actuator.needs_safety_speed
@@ -210,6 +264,7 @@ class _Run:
                         "s_sensed": s_l,
                         "v_l_sensed": v_l,
                         "a_l_sensed": a_l,
+                        "profile": held,
                         "v_des": v_des,
                         "v_law": v_law,
                         "v_cmd": v_cmd,
@@ -271,6 +326,9 @@ def _write_outputs(
     folder = run_folder.RunFolder(files.folder)
     dt, fleet, tse = run.dt, run.fleet, run.tse
     tse.table().to_parquet(folder.file(run_folder.TSE), index=False)
+    if run.planner is not None:
+        run.planner.table().to_parquet(folder.file(run_folder.PLANNER), index=False)
+        run.pings.table().to_parquet(folder.file(run_folder.PINGS), index=False)
     _write_mainline(folder.file(run_folder.MAINLINE), files)
     if run.every:
         table = run.trace.table(fleet.all_ids, dt)
@@ -314,7 +372,13 @@ def _write_outputs(
         "cut_in_gap_before_median_m": _median(cut_ins["gap_before"]),
         "cut_in_gap_after_median_m": _median(cut_ins["gap_after"]),
         "tse_snapshots": len(tse.records),
+        "profiles_sent": run.delivery.sent,
+        "profiles_lost": run.delivery.lost,
     }
+    if run.planner is not None:
+        summary["planner_updates"] = len(run.planner.rows)
+        summary["pings"] = run.pings.count
+        summary["probes_connected_humans"] = run.pings.drawn
     for hook in hooks:
         summary.update(hook.on_end(files.folder))
     run_folder.write_json(folder.file(run_folder.SUMMARY), summary)

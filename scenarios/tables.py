@@ -1,12 +1,13 @@
 """The scenario tables: one frozen dataclass per concern, and :class:`Scenario` with its hash.
 
 A scenario file is TOML with one table per concern (``[simulation]``, ``[demand]``,
-``[boundary]``, ``[drivers]``, ``[av]``, ``[controller]``, ``[tse]``, ``[outputs]``, and for the
-paper's platoon experiment ``[platoon]`` and ``[lane_changes]``) and three top-level keys
-(``name``, ``description``, ``seed``). Every field's range, choices and unit live next to it
-(``field(metadata=...)`` made by :func:`_f`), and a table's rules across fields are named by its
-``_scenario_check``; :mod:`.validation` is generic over both, so adding a knob is adding one
-field. Reading files is :mod:`.loader`; :mod:`.schema` is the public face of all three.
+``[boundary]``, ``[drivers]``, ``[av]``, ``[controller]``, ``[tse]``, ``[planner]``,
+``[outputs]``, and for the paper's platoon experiment ``[platoon]`` and ``[lane_changes]``) and
+three top-level keys (``name``, ``description``, ``seed``). Every field's range, choices and
+unit live next to it (``field(metadata=...)`` made by :func:`_f`), and a table's rules across
+fields are named by its ``_scenario_check``; :mod:`.validation` is generic over both, so adding
+a knob is adding one field. Reading files is :mod:`.loader`; :mod:`.schema` is the public face
+of all three.
 """
 
 from __future__ import annotations
@@ -314,6 +315,75 @@ class TSE:
 
 
 @dataclass(frozen=True)
+class Planner:
+    """The field test's speed planner (section V, docs/planner.md): profiles, pings, fusion.
+
+    With ``period_s = 0`` there is no planner: each TSE snapshot reaches every AV the step it is
+    published (the paper's simulation setup). Otherwise a planner builds a speed profile every
+    ``period_s`` from the newest TSE snapshot (``method``: as published, shifted along the
+    characteristics by its age, fused with the probes' pings, or both) and broadcasts it; each
+    AV receives it ``latency_s`` later unless it is lost. The fusion and the prediction are the
+    adaptive smoothing method (Treiber & Helbing 2002; data fusion: Treiber, Kesting & Wilson
+    2011) with the parameters below.
+    """
+
+    period_s: float = _f(
+        0.0, lo=0.0, hi=3600.0, unit="s",
+        doc="planner update period; 0 = no planner (snapshots go to the AVs as published)",
+    )  # fmt: skip
+    latency_s: float = _f(
+        0.0, lo=0.0, hi=600.0, unit="s", doc="time from a planner update to the AVs' receipt"
+    )
+    loss: float = _f(0.0, lo=0.0, hi=1.0, doc="probability that an AV misses a broadcast profile")
+    max_age_s: float = _f(
+        0.0, lo=0.0, hi=86400.0, unit="s",
+        doc="an AV drops a profile older than this and drives without one (0 = never)",
+    )  # fmt: skip
+    method: str = _f(
+        "none",
+        choices=("none", "prediction", "fusion", "both"),
+        doc="profile: the TSE as published, predicted over its age, fused with pings, or both",
+    )
+    ping_period_s: float = _f(
+        1.0, lo=0.1, hi=60.0, unit="s", doc="probe ping period (the field test's 1 Hz)"
+    )
+    probe_share: float = _f(
+        0.0, lo=0.0, hi=1.0, doc="share of human vehicles that also ping (connected vehicles)"
+    )
+    gps_noise_m: float = _f(0.0, lo=0.0, hi=100.0, unit="m", doc="ping position noise (std)")
+    speed_noise_ms: float = _f(0.0, lo=0.0, hi=10.0, unit="m/s", doc="ping speed noise (std)")
+    grid_m: float = _f(
+        100.0, lo=10.0, hi=1000.0, unit="m", doc="cell of the predicted and fused fields"
+    )
+    free_speed_kmh: float = _f(
+        80.0, lo=1.0, hi=200.0, unit="km/h",
+        doc="ASM: propagation speed of free-flow patterns (Treiber & Helbing 2002)",
+    )  # fmt: skip
+    wave_speed_kmh: float = _f(
+        18.0, lo=1.0, hi=50.0, unit="km/h",
+        doc="ASM: upstream speed of congested patterns (I-24 MOTION: 18-21 km/h, Ji et al. 2024)",
+    )  # fmt: skip
+    crossover_kmh: float = _f(
+        60.0, lo=1.0, hi=200.0, unit="km/h",
+        doc="ASM: speed between free and congested (V_c, Treiber & Helbing 2002)",
+    )  # fmt: skip
+    crossover_width_kmh: float = _f(
+        20.0, lo=0.1, hi=100.0, unit="km/h",
+        doc="ASM: width of the free/congested transition (Delta V, Treiber & Helbing 2002)",
+    )  # fmt: skip
+    sigma_m: float = _f(
+        600.0, lo=10.0, hi=10000.0, unit="m", doc="ASM: spatial smoothing (Treiber & Helbing 2002)"
+    )
+    tau_s: float = _f(
+        66.0, lo=1.0, hi=3600.0, unit="s", doc="ASM: temporal smoothing (1.1 min, idem)"
+    )
+    tse_weight: float = _f(
+        1.0, lo=0.0, hi=1e6,
+        doc="fusion: weight of one TSE segment value relative to one ping (GASM source weight)",
+    )  # fmt: skip
+
+
+@dataclass(frozen=True)
 class Platoon:
     """The paper's single-lane platoon behind a replayed leader (``simulation.kind = platoon``)."""
 
@@ -415,6 +485,7 @@ class Scenario:
     av: AV = field(default_factory=AV)
     controller: Control = field(default_factory=Control)
     tse: TSE = field(default_factory=TSE)
+    planner: Planner = field(default_factory=Planner)
     outputs: Outputs = field(default_factory=Outputs)
     platoon: Platoon = field(default_factory=Platoon)
     lane_changes: LaneChanges = field(default_factory=LaneChanges)
@@ -473,7 +544,10 @@ _ADDED_KEYS: dict[tuple[str, str], Any] = {
     ("tse", "confidence_file"): "",
     ("tse", "cvalue_file"): "",
     ("tse", "min_confidence"): 0.0,
+    **{("planner", f.name): f.default for f in dataclasses.fields(Planner)},
 }
+#: Tables added after runs were keyed by their hash: left out while every key is at its default.
+_ADDED_TABLES = ("planner",)
 #: Tables that only the platoon uses (a network run ignores them).
 _PLATOON_TABLES = ("platoon", "lane_changes")
 
@@ -486,3 +560,6 @@ def _omit_unused(content: dict[str, Any]) -> None:
     for (table, key), default in _ADDED_KEYS.items():
         if content.get(table, {}).get(key, object()) == default:
             content[table].pop(key)
+    for table in _ADDED_TABLES:
+        if not content.get(table, True):
+            content.pop(table)

@@ -351,6 +351,7 @@ def check_scenario(obj: Any, where: str, prefix: str) -> Any:
                 "tse.confidence_file"
             )
     sim = obj.simulation
+    _check_planner(obj, where)
     if sim.warmup_s >= sim.horizon_s:
         raise ScenarioError(
             f"{where}: simulation.warmup_s = {sim.warmup_s:g} (must be < simulation.horizon_s"
@@ -362,3 +363,40 @@ def check_scenario(obj: Any, where: str, prefix: str) -> Any:
             f"simulation.step_s = {sim.step_s:g})"
         )
     return obj
+
+
+def _multiple_of_step(value: float, step: float) -> bool:
+    """Whether ``value`` [s] is a whole number of steps ``step`` [s]."""
+    return abs(value / step - round(value / step)) < 1e-6
+
+
+def _check_planner(obj: Any, where: str) -> None:
+    """The planner's times are whole steps; its other keys need a planner and a network."""
+    p, step = obj.planner, obj.simulation.step_s
+    for key in ("period_s", "latency_s", "ping_period_s"):
+        value = getattr(p, key)
+        if value and not _multiple_of_step(value, step):
+            raise ScenarioError(
+                f"{where}: planner.{key} = {_num(value)} (must be a whole number of"
+                f" simulation.step_s = {_num(step)} s)"
+            )
+    if p.period_s:
+        if p.period_s < step:
+            raise ScenarioError(
+                f"{where}: planner.period_s = {_num(p.period_s)} (must be 0 or >="
+                f" simulation.step_s = {_num(step)} s)"
+            )
+        if obj.simulation.kind != "network":
+            raise ScenarioError(
+                f"{where}: planner.period_s = {_num(p.period_s)} (the planner needs"
+                ' simulation.kind = "network")'
+            )
+        return
+    for key, default in (("latency_s", 0.0), ("loss", 0.0), ("max_age_s", 0.0),
+                         ("method", "none")):  # fmt: skip
+        value = getattr(p, key)
+        if value != default:
+            shown = _num(value) if isinstance(value, float) else repr(value)
+            raise ScenarioError(
+                f"{where}: planner.{key} = {shown} needs a planner (set planner.period_s > 0)"
+            )

@@ -18,6 +18,9 @@
     table = api.paper_table(["synthetic:heavy"], "runs/pt", overrides=["platoon.followers=100"])
     results = api.run_batch(api.load_sweep("sweeps/penetration.toml"), "runs/batch")
     api.write_effects("runs/batch")                          # changes with 95 % intervals
+    api.planner_metrics(run.path, warmup_s=600)              # a planner run's estimator errors
+    api.plot_update(run.path, "profile.png")                 # one planner update (figure)
+    api.write_tse_study(["runs/batch-tse_planner_quick"])    # the planner study
 
 Every name here is a stable entry point; the modules behind them may move. Simulations run in
 their own processes (libsumo allows one per process), so these calls work from a notebook.
@@ -35,6 +38,8 @@ from i24sim.coupling.run_folder import (
     AV_STEPS,
     COMMANDS,
     FCD,
+    PINGS,
+    PLANNER,
     RUN_KINDS,
     SUMMARY,
     TSE,
@@ -53,6 +58,8 @@ from i24sim.tools.report.attribution import fuel_attribution
 from i24sim.tools.report.common import score_run
 from i24sim.tools.report.effects import summarize_effects, write_effects
 from i24sim.tools.report.network import write_report
+from i24sim.tools.report.planner import planner_metrics, plot_update, true_field
+from i24sim.tools.report.tse_study import write_tse_study
 from i24sim.tools.report.validation import (
     summarize_batch,
     validate_pair,
@@ -68,6 +75,8 @@ __all__ = [
     "AV_STEPS",
     "COMMANDS",
     "FCD",
+    "PINGS",
+    "PLANNER",
     "RUN_KINDS",
     "SUMMARY",
     "TSE",
@@ -89,6 +98,8 @@ __all__ = [
     "open_run",
     "paper_table",
     "param",
+    "planner_metrics",
+    "plot_update",
     "read_fcd",
     "run_batch",
     "run_one",
@@ -100,11 +111,13 @@ __all__ = [
     "summarize_effects",
     "traffic_frame",
     "traffic_metrics",
+    "true_field",
     "validate_pair",
     "validate_run",
     "write_batch_validation",
     "write_effects",
     "write_report",
+    "write_tse_study",
 ]
 
 

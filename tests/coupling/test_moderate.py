@@ -28,7 +28,8 @@ def test_demand_grows_with_level():
 @pytest.mark.parametrize(
     ("name", "runs", "seeds"),
     [("penetration", 30, 5), ("tse_quality", 180, 5), ("lane_change", 90, 5),
-     ("lane_change_quick", 30, 5), ("headline", 5, 5), ("levels", 15, 5), ("heavy", 3, 3)],
+     ("lane_change_quick", 30, 5), ("headline", 5, 5), ("levels", 15, 5), ("heavy", 3, 3),
+     ("tse_planner", 120, 5), ("tse_planner_heavy", 120, 5), ("tse_planner_quick", 65, 5)],
 )  # fmt: skip
 def test_shipped_sweeps_validate(name, runs, seeds):
     p = plan(load_sweep(SCENARIO_DIR / "sweeps" / f"{name}.toml"))
@@ -54,3 +55,14 @@ def test_ten_moderate_minutes_controlled_no_collisions(tmp_path):
     assert summary["avs"] > 40
     assert summary["collisions"] == 0
     assert summary["teleports"] == 0
+
+
+def test_the_planner_sweeps_list_each_distinct_cell_once():
+    for name in ("tse_planner", "tse_planner_heavy", "tse_planner_quick"):
+        p = plan(load_sweep(SCENARIO_DIR / "sweeps" / f"{name}.toml"))
+        assert len(set(p.controlled)) == len(p.runs), name  # no two cells are one simulation
+        assert all(r.scenario.planner.period_s == 60 for r in p.runs)
+    full = plan(load_sweep(SCENARIO_DIR / "sweeps" / "tse_planner.toml"))
+    cells = {(r.scenario.tse.delay_s, r.scenario.planner.method, r.scenario.planner.probe_share)
+             for r in full.runs}  # fmt: skip
+    assert len(cells) == 24  # 4 delays x (none, prediction, fusion x 2, both x 2)

@@ -31,12 +31,14 @@ from typing import Any
 import pandas as pd
 
 from i24sim.coupling.executor import Job, run_job
-from i24sim.coupling.run_folder import JOB, MAINLINE, SCORE, SCORE_VEHICLES, RunFolder
-from i24sim.scenarios.schema import AV, TSE, Control, Scenario, scenario_from_dict
+from i24sim.coupling.run_folder import JOB, MAINLINE, PLANNER, SCORE, SCORE_VEHICLES, RunFolder
+from i24sim.scenarios.schema import AV, TSE, Control, Planner, Scenario, scenario_from_dict
 from i24sim.scenarios.sweep import RunSpec, Sweep, expand
 from i24sim.tools.report.common import MIN_DISTANCE_KM, mpg_by_id, same_vehicles_mpg, score_run
+from i24sim.tools.report.planner import planner_metrics
 from i24sim.tools.report.validation import cached_real_drives, default_real_drives, validate_run
 from i24sim.tools.scoring.results import pct_change
+from i24sim.tools.scoring.traffic import traffic_frame
 
 from .folder import FAILURES_DIR, RESULTS_CSV, RESULTS_TABLE, RUNS_DIR, SWEEP_RECORD
 
@@ -73,6 +75,8 @@ TRAFFIC_METRICS = (
 )
 #: Results-table columns of the validation values: ``validation_<anchor key>``.
 VALIDATION_PREFIX = "validation_"
+#: Prefix of the results table's columns of a planner run's estimator errors (``score.json``).
+PLANNER_PREFIX = "planner_"
 #: Metrics whose change over the baseline the results table gives as ``gain_<metric>_pct``.
 GAIN_METRICS = (
     "mpg_mean",
@@ -109,8 +113,10 @@ class BatchError(RuntimeError):
 
 
 def baseline_of(scenario: Scenario) -> Scenario:
-    """The human baseline of a scenario: no AVs, default AV/controller/TSE settings."""
-    return dataclasses.replace(scenario, av=AV(penetration=0.0), controller=Control(), tse=TSE())
+    """The human baseline of a scenario: no AVs, default AV/controller/TSE/planner settings."""
+    return dataclasses.replace(
+        scenario, av=AV(penetration=0.0), controller=Control(), tse=TSE(), planner=Planner()
+    )
 
 
 def run_key(scenario: Scenario) -> str:
@@ -174,9 +180,13 @@ def score_in_place(folder: Path) -> None:
     if run.has(MAINLINE):  # a network run: its traffic and its validation values
         real_dir = default_real_drives()
         real = cached_real_drives(real_dir) if real_dir is not None else None
-        validation = validate_run(run.path, warmup_s, str(scenario["demand"]["level"]), real)
+        frame = traffic_frame(run.path)
+        level = str(scenario["demand"]["level"])
+        validation = validate_run(run.path, warmup_s, level, real, frame=frame)
         record["traffic"] = validation.traffic.to_dict()
         record["validation"] = validation.values()
+        if run.has(PLANNER):  # the planner's estimates against the true speed field
+            record["planner"] = planner_metrics(run.path, warmup_s, frame)
     run.file(SCORE).write_text(json.dumps(record, indent=1))
     score.vehicles.to_parquet(run.file(SCORE_VEHICLES), index=False)
 
@@ -391,6 +401,8 @@ def _metrics(prefix: str, result: dict[str, Any] | None) -> dict[str, Any]:
         row[f"{prefix}{k}"] = math.nan if value is None else value
     for k, value in (score.get("validation") or {}).items():
         row[f"{prefix}{VALIDATION_PREFIX}{k}"] = math.nan if value is None else value
+    for k, value in (score.get("planner") or {}).items():
+        row[f"{prefix}{PLANNER_PREFIX}{k}"] = math.nan if value is None else value
     summary = (result or {}).get("summary", {})
     for k in SUMMARY_KEYS:
         row[f"{prefix}{k}"] = summary.get(k, math.nan)

@@ -46,6 +46,17 @@ def register(sub: argparse._SubParsersAction) -> None:
     va.add_argument("results", type=Path, help="batch folder or its results.parquet/.csv")
     va.add_argument("--out", type=Path, help="output folder (default: next to the results)")
     va.set_defaults(func=_validation)
+    ts = kinds.add_parser(
+        "tse",
+        help="the planner study: gain vs TSE delay per method, estimator errors, 95 %% CIs",
+        description="""Reads the results tables of the planner sweeps
+        (scenarios/sweeps/tse_planner*.toml; one or more, e.g. moderate and heavy) and writes
+        tse_study.md/.csv/.png and tse_profile.png (one planner update) next to the first (or
+        into --out).""",
+    )
+    ts.add_argument("results", type=Path, nargs="+", help="batch folders or results tables")
+    ts.add_argument("--out", type=Path, help="output folder (default: next to the first)")
+    ts.set_defaults(func=_tse)
     ab = kinds.add_parser(
         "platoon-ablation",
         help="one factor at a time on the paper's platoon: many paper-table runs, one table",
@@ -88,6 +99,14 @@ def _effects(args: argparse.Namespace) -> int:
     from i24sim.tools.report.effects import write_effects
 
     md = write_effects(args.results, args.out)
+    print(md.read_text())
+    return 0
+
+
+def _tse(args: argparse.Namespace) -> int:
+    from i24sim.tools.report.tse_study import write_tse_study
+
+    md = write_tse_study(args.results, args.out)
     print(md.read_text())
     return 0
 

@@ -62,7 +62,7 @@ def correlation_by_lag(up: np.ndarray, down: np.ndarray, max_lag: int) -> np.nda
     """Correlation of ``up[t + lag]`` with ``down[t]`` for lags ``0..max_lag`` (NaN: too few)."""
     ok = np.isfinite(up) & np.isfinite(down)
     out = np.full(max_lag + 1, np.nan)
-    for lag in range(max_lag + 1):
+    for lag in range(min(max_lag, len(ok) - 1) + 1):  # a series shorter than the lags: NaN
         m = ok[lag:] & ok[: len(ok) - lag]
         if m.sum() < 8:
             continue

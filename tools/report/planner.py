@@ -1,0 +1,196 @@
+"""The planner's estimates against the true speed field, and the profile of one planner update.
+
+The **true speed field** at a planner update ``t`` is Edie's space-mean speed of every grid
+cell of the planner over ``[t - P/2, t + P/2)`` (``P`` = the planner's period): total distance
+over total time of all mainline vehicles, all lanes, i.e. the mean of their FCD speed samples
+in the cell. An estimate made at ``t`` is meant for "now", so the window is centred on ``t``.
+:func:`estimator_errors` gives each estimate's RMSE against it (all cells, and the cells whose
+true speed is below the ASM's crossover, i.e. congested), after the warm-up.
+
+:func:`plot_update` draws one update like the seed paper's field-test figure: the raw segment
+speeds (crosses; the controller's interpolation dashed), the pings of the last period (dots),
+the fused field, the published profile and the target-speed profile eq. (3) makes of it (the
+desired speed an AV would get at each position), and the true field.
+"""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+
+from i24sim.controller.kernels import SpeedProfile
+from i24sim.coupling.planner import ESTIMATES
+from i24sim.coupling.run_folder import JOB, PINGS, PLANNER, TSE, RunFolder
+from i24sim.tools.scoring.traffic import traffic_frame
+
+#: Estimates whose errors are reported (``planner.parquet`` columns) -> the method publishing it.
+ESTIMATE_LABELS = {**{col: method for method, col in ESTIMATES.items()}, "published": "published"}
+KMH = 3.6  # [km/h] per m/s
+
+
+def true_field(
+    frame: pd.DataFrame, x: np.ndarray, times: np.ndarray, period_s: float
+) -> np.ndarray:
+    """Edie's space-mean speed [m/s] per (update time, grid cell), NaN where nobody drove.
+
+    Args:
+        frame: mainline FCD (:func:`~i24sim.tools.scoring.traffic.traffic_frame`: time, x,
+            speed), any sampling period.
+        x: grid cell centres [m], equally spaced.
+        times: update times [s], equally spaced by ``period_s``.
+        period_s: window length [s], centred on each update time.
+    """
+    x = np.asarray(x, dtype=float)
+    times = np.asarray(times, dtype=float)
+    dx = x[1] - x[0] if len(x) > 1 else 2.0 * x[0]
+    xi = np.floor((frame["x"].to_numpy(float) - (x[0] - dx / 2)) / dx).astype(np.int64)
+    ti = np.floor((frame["time"].to_numpy(float) - (times[0] - period_s / 2)) / period_s)
+    ti = ti.astype(np.int64)
+    ok = (xi >= 0) & (xi < len(x)) & (ti >= 0) & (ti < len(times))
+    cell = ti[ok] * len(x) + xi[ok]
+    n = len(times) * len(x)
+    speed = frame["speed"].to_numpy(float)[ok]
+    total = np.bincount(cell, speed, n)
+    count = np.bincount(cell, None, n)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        return np.where(count > 0, total / count, np.nan).reshape(len(times), len(x))
+
+
+def _rmse(err: np.ndarray) -> float | None:
+    err = err[np.isfinite(err)]
+    return round(float(np.sqrt(np.mean(err**2))), 3) if err.size else None
+
+
+def estimator_errors(
+    updates: pd.DataFrame, truth: np.ndarray, warmup_s: float, congested_ms: float
+) -> dict[str, float | None]:
+    """RMSE [m/s] of every estimate against the true field, after ``warmup_s`` [s].
+
+    ``rmse_<estimate>_ms`` over all cells with both values, ``rmse_<estimate>_congested_ms``
+    over the cells whose true speed is below ``congested_ms`` [m/s]; ``cells`` and
+    ``congested_cells`` count them (for the published profile).
+    """
+    times = np.sort(updates["time"].unique())
+    n_x = len(updates) // len(times)
+    keep = times >= warmup_s
+    true = truth[keep]
+    slow = true < congested_ms
+    out: dict[str, float | None] = {}
+    for name in ESTIMATE_LABELS:
+        est = updates[name].to_numpy(float).reshape(len(times), n_x)[keep]
+        err = est - true
+        out[f"rmse_{name}_ms"] = _rmse(err)
+        out[f"rmse_{name}_congested_ms"] = _rmse(err[slow])
+    both = np.isfinite(true) & np.isfinite(updates["published"].to_numpy(float)
+                                           .reshape(len(times), n_x)[keep])  # fmt: skip
+    out["cells"] = int(both.sum())
+    out["congested_cells"] = int((both & slow).sum())
+    return out
+
+
+def _knobs(run: RunFolder) -> dict:
+    """The run's scenario (the job's, or the pair's resolved scenario next to it)."""
+    if run.has(JOB):
+        return run.json(JOB)["scenario"]
+    return json.loads((run.path.parent / "scenario.json").read_text())
+
+
+def planner_metrics(folder: Path, warmup_s: float, frame: pd.DataFrame | None = None) -> dict:
+    """A planner run's estimator errors and delivery counts (``score.json``'s ``planner``).
+
+    Args:
+        folder: a run folder with ``planner.parquet`` and ``fcd.parquet``.
+        warmup_s: updates before this are left out [s].
+        frame: its mainline FCD when already read.
+    """
+    run = RunFolder(folder)
+    updates = run.table(PLANNER)
+    knobs = _knobs(run)["planner"]
+    times = np.sort(updates["time"].unique())
+    x = updates.loc[updates["time"] == times[0], "x"].to_numpy(float)
+    frame = traffic_frame(run.path) if frame is None else frame
+    truth = true_field(frame, x, times, float(knobs["period_s"]))
+    out = estimator_errors(updates, truth, warmup_s, float(knobs["crossover_kmh"]) / KMH)
+    summary = run.summary()
+    sent = summary.get("profiles_sent") or 0
+    out["profile_loss_share"] = round(summary.get("profiles_lost", 0) / sent, 4) if sent else None
+    out["pings"] = summary.get("pings")
+    ages = updates.drop_duplicates("time")["tse_age_s"].to_numpy(float)
+    out["tse_age_mean_s"] = round(float(np.nanmean(ages)), 1) if np.isfinite(ages).any() else None
+    return out
+
+
+def plot_update(folder: Path, out: Path, time_s: float | None = None, w_m: float = 3000.0) -> Path:
+    """The profile figure of one planner update (see the module doc) as a PNG.
+
+    Args:
+        folder: a planner run's folder.
+        out: the PNG to write.
+        time_s: the update [s] (default: the one with the slowest true speed after the warm-up).
+        w_m: the window ``w`` of eq. (3) for the target-speed profile [m].
+    """
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    run = RunFolder(folder)
+    updates = run.table(PLANNER)
+    scenario = _knobs(run)
+    knobs = scenario["planner"]
+    period = float(knobs["period_s"])
+    times = np.sort(updates["time"].unique())
+    x = updates.loc[updates["time"] == times[0], "x"].to_numpy(float)
+    frame = traffic_frame(run.path)
+    truth = true_field(frame, x, times, period)
+    if time_s is None:
+        warm = times >= float(scenario["simulation"]["warmup_s"])
+        pick = np.where(warm, np.nanmean(np.where(np.isfinite(truth), truth, np.nan), axis=1),
+                        np.inf)  # fmt: skip
+        time_s = float(times[int(np.nanargmin(pick))])
+    k = int(np.argmin(np.abs(times - time_s)))
+    t = float(times[k])
+    row = updates[updates["time"] == t]
+    pings = run.table(PINGS)
+    recent = pings[(pings["time"] > t - period) & (pings["time"] <= t) & pings["x"].notna()]
+    tse = run.table(TSE) if run.has(TSE) else pd.DataFrame()
+    snap = tse[tse["time_measured"] == row["tse_measured_at"].iloc[0]] if len(tse) else tse
+    published = SpeedProfile(x, row["published"].to_numpy(float))
+    target = published.window_mean(x, w_m) if not published.empty else np.full(len(x), np.nan)
+
+    km = x / 1000.0
+    fig, ax = plt.subplots(figsize=(11, 4.8))
+    ax.plot(km, truth[k] * KMH, color="black", lw=2.2, label="true field (FCD, Edie)")
+    for av, colour, label in (
+        (True, "tab:blue", "pings: AVs"),
+        (False, "tab:cyan", "pings: humans"),
+    ):
+        part = recent[recent["av"] == av]
+        if len(part):
+            ax.scatter(part["x"] / 1000.0, part["v"] * KMH, s=3, color=colour, alpha=0.35,
+                       label=f"{label} (last {period:g} s)")  # fmt: skip
+    if len(snap):
+        centres = 0.5 * (snap["x_start"] + snap["x_end"]) / 1000.0
+        ax.scatter(centres, snap["speed"] * KMH, marker="x", s=60, color="tab:orange", zorder=5,
+                   label=f"TSE segments ({row['tse_age_s'].iloc[0]:.0f} s old)")  # fmt: skip
+    ax.plot(km, row["raw"] * KMH, ls="--", color="tab:orange", label="delayed TSE, interpolated")
+    ax.plot(km, row["predicted"] * KMH, ls=":", color="tab:brown", label="prediction")
+    ax.plot(km, row["fused_predicted"] * KMH, color="tab:green", label="fused (both)")
+    ax.plot(km, row["published"] * KMH, color="tab:purple", lw=1, alpha=0.7,
+            label=f"published ({knobs['method']})")  # fmt: skip
+    ax.plot(km, target * KMH, color="tab:red", lw=2, label=f"target speed, eq. (3), w = {w_m:g} m")
+    ax.set_xlabel("position x [km] (westbound, toward Nashville)")
+    ax.set_ylabel("speed [km/h]")
+    ax.set_ylim(0, 130)
+    ax.set_title(f"one planner update at t = {t:.0f} s (TSE delay "
+                 f"{scenario['tse']['delay_s']:g} s): estimates vs the true field")  # fmt: skip
+    ax.legend(fontsize=7, ncol=2, loc="lower left")
+    ax.grid(alpha=0.3)
+    fig.tight_layout()
+    out.parent.mkdir(parents=True, exist_ok=True)
+    fig.savefig(out, dpi=120)
+    plt.close(fig)
+    return out

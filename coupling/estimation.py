@@ -148,10 +148,38 @@ def _sums(asm: ASM, x: np.ndarray, t: float, data: Data, c: float) -> tuple[np.n
     return num, den
 
 
-def fuse(asm: ASM, x: np.ndarray, t: float, sources: list[Data]) -> tuple[np.ndarray, np.ndarray]:
+class Sums(dict):
+    """One source's kernel sums on a grid: characteristic [m/s] -> (sum w phi v, sum w phi).
+
+    Made by :func:`kernel_sums`, so data shared by several fusions are summed once.
+    """
+
+
+def kernel_sums(asm: ASM, x: np.ndarray, t: float, data: Data) -> Sums:
+    """The kernel sums of ``data`` at time ``t`` [s] and positions ``x`` [m], both characteristics.
+
+    Data with NaN speed, position or time are ignored.
+    """
+    x = np.asarray(x, dtype=float)
+    out = Sums({c: (np.zeros(len(x)), np.zeros(len(x)))
+                for c in (asm.free_speed_ms, -asm.wave_speed_ms)})  # fmt: skip
+    good = np.isfinite(data.x) & np.isfinite(data.v) & np.isfinite(data.t)
+    if not good.any():
+        return out
+    w = data.weight if np.ndim(data.weight) == 0 else np.asarray(data.weight)[good]
+    if np.ndim(w) == 0 and w == 0:
+        return out
+    clean = Data(data.x[good], data.t[good], data.v[good], w)
+    return Sums({c: _sums(asm, x, t, clean, c) for c in out})
+
+
+def fuse(
+    asm: ASM, x: np.ndarray, t: float, sources: list[Data | Sums]
+) -> tuple[np.ndarray, np.ndarray]:
     """The ASM estimate at time ``t`` [s] and positions ``x`` [m] from several sources.
 
-    Data with NaN speed or position are ignored.
+    Each source is its data or their :func:`kernel_sums` at the same ``x`` and ``t``; data with
+    NaN speed or position are ignored.
 
     Returns:
         ``(v, support)``: speeds [m/s] (NaN where no datum reaches) and ``sum w phi`` along the
@@ -160,16 +188,10 @@ def fuse(asm: ASM, x: np.ndarray, t: float, sources: list[Data]) -> tuple[np.nda
     x = np.asarray(x, dtype=float)
     totals = {c: [np.zeros(len(x)), np.zeros(len(x))] for c in (asm.free_speed_ms,
                                                                  -asm.wave_speed_ms)}  # fmt: skip
-    for d in sources:
-        good = np.isfinite(d.x) & np.isfinite(d.v) & np.isfinite(d.t)
-        if not good.any():
-            continue
-        w = d.weight if np.ndim(d.weight) == 0 else np.asarray(d.weight)[good]
-        if np.ndim(w) == 0 and w == 0:
-            continue
-        clean = Data(d.x[good], d.t[good], d.v[good], w)
+    for source in sources:
+        sums = source if isinstance(source, Sums) else kernel_sums(asm, x, t, source)
         for c, acc in totals.items():
-            num, den = _sums(asm, x, t, clean, c)
+            num, den = sums[c]
             acc[0] += num
             acc[1] += den
     with np.errstate(invalid="ignore", divide="ignore"):

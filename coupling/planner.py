@@ -35,7 +35,7 @@ import pandas as pd
 
 from i24sim.scenarios.schema import Planner as PlannerKnobs
 
-from .estimation import ASM, Data, fuse, interpolate, predict
+from .estimation import ASM, Data, fuse, interpolate, kernel_sums, predict
 from .tse import Snapshot
 
 #: Seed offset of the planner's random streams (probe draws, ping noise, losses).
@@ -200,8 +200,9 @@ class Planner:
             raw = interpolate(self.tse_x, snap.speed, grid)
             predicted = predict(asm, self.tse_x, snap.speed, grid, age)
         now = np.full(len(grid), t)
-        fused, support = fuse(asm, grid, t, [Data(grid, now, raw, self.tse_cell_weight), pings])
-        both, _ = fuse(asm, grid, t, [Data(grid, now, predicted, self.tse_cell_weight), pings])
+        ping_sums = kernel_sums(asm, grid, t, pings)  # shared by both fusions
+        fused, support = fuse(asm, grid, t, [Data(grid, now, raw, self.tse_cell_weight), ping_sums])
+        both, _ = fuse(asm, grid, t, [Data(grid, now, predicted, self.tse_cell_weight), ping_sums])
         out = {"raw": raw, "predicted": predicted, "fused": fused, "fused_predicted": both}
         return out, age, support
 

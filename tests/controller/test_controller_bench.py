@@ -3,6 +3,7 @@ import math
 import pytest
 
 from i24sim.tools.bench import controller as bench_controller
+from i24sim.tools.bench import planner as bench_planner
 
 CASES = ("command_speed", "step_paper", "step_authors", "set_tse")
 
@@ -31,3 +32,9 @@ def test_main_prints_a_table(capsys):
 def test_run_rejects_bad_sizes():
     with pytest.raises(ValueError, match="n_seg >= 1"):
         bench_controller.run(n_seg=0)
+
+
+def test_the_planner_benchmark_reports_its_numbers():
+    result = bench_planner.run(n_av=4, n_probes=3, repeat=1)
+    assert result["pings"] == 7 * 198  # 3 tau = 198 s of 1 Hz pings from 7 vehicles
+    assert all(result[k] > 0 for k in ("update_ms", "step_us", "step_without_versions_us"))

@@ -38,6 +38,18 @@ def register(sub: argparse._SubParsersAction) -> None:
     ctrl.add_argument("--seconds", type=float, default=4.0)
     ctrl.set_defaults(func=_bench_controller)
 
+    plan = cmds.add_parser(
+        "planner",
+        help="one speed-planner update (all four estimates) and its per-step cost",
+        description="Times Planner.update on the 14.4-km grid with the pings of the last 3 tau "
+        "(N_AV AVs + N_PROBES connected humans at 1 Hz), and one step of the profile delivery "
+        "plus the two-layer controller with per-AV profile versions (docs/performance.md).",
+    )
+    plan.add_argument("--n-av", type=int, default=60)
+    plan.add_argument("--n-probes", type=int, default=140)
+    plan.add_argument("--json", action="store_true")
+    plan.set_defaults(func=_bench_planner)
+
     cong = cmds.add_parser(
         "congestion",
         help="baseline stop-and-go diagnostics of the calibrated levels",
@@ -154,6 +166,19 @@ def _bench_batch(args: argparse.Namespace) -> int:
         f"{r.workers} workers {r.walls_s[r.workers]:.1f} s, "
         f"speed-up {r.speed_up:.2f}, parallel efficiency {100 * r.efficiency:.0f} %"
     )
+    return 0
+
+
+def _bench_planner(args: argparse.Namespace) -> int:
+    from i24sim.tools.bench.planner import run
+
+    result = run(args.n_av, args.n_probes)
+    if args.json:
+        print(json.dumps(result))
+    else:
+        print(f"one update ({result['pings']:.0f} pings): {result['update_ms']:.1f} ms; per step:"
+              f" {result['step_us']:.0f} us with profile versions,"
+              f" {result['step_without_versions_us']:.0f} us without")  # fmt: skip
     return 0
 
 

@@ -91,6 +91,20 @@ def last_error(log: Path) -> str:
     return (errors or lines or ["(no output)"])[-1].removeprefix("error: ")
 
 
+#: Worker processes of this process that are still running (for :func:`kill_children`).
+_LIVE: set[_Child] = set()
+
+
+def kill_children() -> None:
+    """Kill every worker process this process started that still runs.
+
+    For a driver whose waiting threads cannot see a Ctrl-C or SIGTERM (a batch's thread pool):
+    each thread then finds its child dead, removes its partial folder and returns.
+    """
+    for child in list(_LIVE):
+        child.proc.kill()
+
+
 class _Child:
     """One worker process writing one run folder."""
 
@@ -109,9 +123,12 @@ class _Child:
                 stderr=subprocess.STDOUT,
                 env=env,
             )
+        _LIVE.add(self)
 
     def failed(self) -> RunError | None:
         """The child's error once it ended with a non-zero status (``None`` otherwise)."""
+        if self.proc.returncode is not None:
+            _LIVE.discard(self)
         if self.proc.returncode in (None, 0):
             return None
         label = f"{self.job.label} run" if self.job.label else "run"
@@ -129,6 +146,7 @@ class _Child:
         except subprocess.TimeoutExpired:
             with contextlib.suppress(ChildProcessError):
                 os.waitpid(self.proc.pid, 0)
+        _LIVE.discard(self)
 
 
 class ProgressView:

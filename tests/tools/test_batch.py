@@ -113,3 +113,37 @@ def test_dry_run_lists_the_runs(tmp_path, capsys):
     out = capsys.readouterr().out
     assert "4 runs (2 seeds), 4 simulations" in out
     assert len([line for line in out.splitlines() if line.startswith("  ")]) == 4
+
+
+@pytest.mark.sumo
+def test_sigterm_stops_a_batch_at_once_and_leaves_no_partial_folder(tmp_path):
+    import os
+    import signal
+    import subprocess
+    import sys
+
+    from i24sim.scenarios.schema import SCENARIO_DIR
+
+    sweep = tmp_path / "long.toml"
+    sweep.write_text(
+        f'name = "long"\nbase = "{SCENARIO_DIR / "paper_platoon.toml"}"\nseeds = [1, 2, 3]\n'
+        '[set]\n"simulation.horizon_s" = 3000\n"platoon.duration_s" = 3000\n'
+    )
+    out = tmp_path / "batch"
+    proc = subprocess.Popen(
+        [sys.executable, "-m", "i24sim.tools.cli", "batch", str(sweep), "--out", str(out),
+         "--workers", "1"],
+        stdout=subprocess.PIPE, stderr=subprocess.PIPE, start_new_session=True,
+    )  # fmt: skip
+    deadline = time.time() + 60
+    while time.time() < deadline and not list(out.glob("runs/.*partial*/progress.json")):
+        time.sleep(0.2)
+    assert list(out.glob("runs/.*partial*")), "no simulation started"
+    started = time.time()
+    os.kill(proc.pid, signal.SIGTERM)  # the driver only: its pool must stop its children
+    proc.wait(timeout=30)
+    assert time.time() - started < 20  # not after the running and queued simulations
+    assert proc.returncode != 0
+    assert not list(out.glob("runs/.*partial*")) and not list(out.glob("runs/*"))
+    assert not [p for p in psutil.Process().children(recursive=True) if p.is_running()
+                and "i24sim.coupling.worker" in " ".join(p.cmdline())]  # fmt: skip

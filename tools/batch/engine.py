@@ -30,7 +30,7 @@ from typing import Any
 
 import pandas as pd
 
-from i24sim.coupling.executor import Job, run_job
+from i24sim.coupling.executor import Job, kill_children, run_job
 from i24sim.coupling.run_folder import JOB, MAINLINE, PLANNER, SCORE, SCORE_VEHICLES, RunFolder
 from i24sim.scenarios.schema import AV, TSE, Control, Planner, Scenario, scenario_from_dict
 from i24sim.scenarios.sweep import RunSpec, Sweep, expand
@@ -278,7 +278,16 @@ Submit = Callable[[dict[str, Any]], "Future[dict[str, Any]]"]
 
 def _local_submitter(workers: int) -> tuple[Submit, Callable[[], None]]:
     pool = ThreadPoolExecutor(max_workers=workers, thread_name_prefix="i24sim-run")
-    return (lambda job: pool.submit(execute, job)), (lambda: pool.shutdown(wait=True))
+
+    def close() -> None:
+        # On Ctrl-C / SIGTERM the pool's threads still wait on their children: cancel what has
+        # not started and kill what runs, so the batch stops at once (partial folders removed).
+        if sys.exc_info()[0] is not None:
+            pool.shutdown(wait=False, cancel_futures=True)
+            kill_children()
+        pool.shutdown(wait=True)
+
+    return (lambda job: pool.submit(execute, job)), close
 
 
 def _dask_submitter(address: str) -> tuple[Submit, Callable[[], None], int]:

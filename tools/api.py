@@ -20,6 +20,7 @@
     api.write_effects("runs/batch")                          # changes with 95 % intervals
     api.planner_metrics(run.path, warmup_s=600)              # a planner run's estimator errors
     api.plot_update(run.path, "profile.png")                 # one planner update (figure)
+    api.replay_errors(run.path, {"wave_speed_kmh": 12}, 600)  # estimators, other parameters
     api.write_tse_study(["runs/batch-tse_planner_quick"])    # the planner study
 
 Every name here is a stable entry point; the modules behind them may move. Simulations run in
@@ -58,7 +59,13 @@ from i24sim.tools.report.attribution import fuel_attribution
 from i24sim.tools.report.common import score_run
 from i24sim.tools.report.effects import summarize_effects, write_effects
 from i24sim.tools.report.network import write_report
-from i24sim.tools.report.planner import planner_metrics, plot_update, true_field
+from i24sim.tools.report.planner import (
+    planner_metrics,
+    plot_update,
+    replay_errors,
+    true_field,
+    write_estimator_study,
+)
 from i24sim.tools.report.tse_study import write_tse_study
 from i24sim.tools.report.validation import (
     summarize_batch,
@@ -101,6 +108,7 @@ __all__ = [
     "planner_metrics",
     "plot_update",
     "read_fcd",
+    "replay_errors",
     "run_batch",
     "run_one",
     "run_pair",
@@ -116,6 +124,7 @@ __all__ = [
     "validate_run",
     "write_batch_validation",
     "write_effects",
+    "write_estimator_study",
     "write_report",
     "write_tse_study",
 ]

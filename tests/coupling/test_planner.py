@@ -14,7 +14,13 @@ from i24sim.coupling.planner import PING_COLUMNS, PLANNER_COLUMNS, Delivery, Pin
 from i24sim.coupling.run_folder import AV_STEPS, COMMANDS, FCD, PINGS, PLANNER, SUMMARY
 from i24sim.coupling.runner import PairOptions, run_pair
 from i24sim.scenarios.schema import Planner, ScenarioError, load_scenario
-from i24sim.tools.report.planner import estimator_errors, planner_metrics, plot_update, true_field
+from i24sim.tools.report.planner import (
+    estimator_errors,
+    planner_metrics,
+    plot_update,
+    replay_errors,
+    true_field,
+)
 
 ASM_DEFAULT = ASM()
 WAVE = 18.0 / 3.6  # [m/s] upstream speed of the planted jam (the ASM's default)
@@ -256,6 +262,15 @@ def test_a_planner_run_with_fusion_latency_and_loss(tmp_path):
     metrics = planner_metrics(run, 0.0)
     assert metrics["cells"] > 0 and metrics["rmse_published_ms"] is not None
     assert plot_update(run, tmp_path / "profile.png").stat().st_size > 10_000
+    # replaying the recorded snapshots and pings gives the run's own estimates back (the
+    # pings are stored in float32), and a changed factor changes them
+    again = replay_errors(run, {}, 0.0)
+    assert again["rmse_raw_ms"] == metrics["rmse_raw_ms"]
+    assert again["rmse_predicted_ms"] == metrics["rmse_predicted_ms"]
+    assert again["rmse_fused_ms"] == pytest.approx(metrics["rmse_fused_ms"], abs=0.05)
+    sharper = replay_errors(run, {"sigma_m": 300.0}, 0.0)
+    assert sharper["rmse_fused_ms"] != again["rmse_fused_ms"]
+    assert sharper["rmse_raw_ms"] == metrics["rmse_raw_ms"]
 
 
 def test_true_field_and_errors_on_a_planted_frame():

@@ -57,6 +57,18 @@ def register(sub: argparse._SubParsersAction) -> None:
     ts.add_argument("results", type=Path, nargs="+", help="batch folders or results tables")
     ts.add_argument("--out", type=Path, help="output folder (default: next to the first)")
     ts.set_defaults(func=_tse)
+    te = kinds.add_parser(
+        "tse-estimators",
+        help="the planner's estimators replayed on finished runs, one factor at a time",
+        description="""Re-estimates each planner run's recorded TSE snapshots and pings with
+        one [planner] value changed at a time (wave speed, sigma, tau, TSE weight) and scores
+        every estimate against the run's true speed field; writes tse_estimators.md/.csv into
+        --out (no simulation).""",
+    )
+    te.add_argument("runs", type=Path, nargs="+", help="run folders with planner.parquet")
+    te.add_argument("--out", type=Path, default=Path("."), help="output folder (default: .)")
+    te.add_argument("--warmup", type=float, default=600.0, help="updates before this [s] left out")
+    te.set_defaults(func=_tse_estimators)
     ab = kinds.add_parser(
         "platoon-ablation",
         help="one factor at a time on the paper's platoon: many paper-table runs, one table",
@@ -107,6 +119,14 @@ def _tse(args: argparse.Namespace) -> int:
     from i24sim.tools.report.tse_study import write_tse_study
 
     md = write_tse_study(args.results, args.out)
+    print(md.read_text())
+    return 0
+
+
+def _tse_estimators(args: argparse.Namespace) -> int:
+    from i24sim.tools.report.planner import write_estimator_study
+
+    md = write_estimator_study(args.runs, args.out, args.warmup)
     print(md.read_text())
     return 0
 

@@ -11,6 +11,12 @@ true speed is below the ASM's crossover, i.e. congested), after the warm-up.
 speeds (crosses; the controller's interpolation dashed), the pings of the last period (dots),
 the fused field, the published profile and the target-speed profile eq. (3) makes of it (the
 desired speed an AV would get at each position), and the true field.
+
+:func:`replay_errors` recomputes a finished planner run's estimates from its recorded TSE
+snapshots and pings with other ``[planner]`` parameters and scores them against the same true
+field: the estimators' sensitivity without a new simulation (open loop: the AVs drove on the
+profile the run published). ``i24sim study tse-estimators`` runs :data:`VARIANTS`, one factor
+at a time.
 """
 
 from __future__ import annotations
@@ -22,9 +28,14 @@ import numpy as np
 import pandas as pd
 
 from i24sim.controller.kernels import SpeedProfile
-from i24sim.coupling.planner import ESTIMATES
-from i24sim.coupling.run_folder import JOB, PINGS, PLANNER, TSE, RunFolder
+from i24sim.coupling.estimation import Data
+from i24sim.coupling.planner import ESTIMATES, Planner
+from i24sim.coupling.run_folder import JOB, MAINLINE, PINGS, PLANNER, TSE, RunFolder
+from i24sim.coupling.tse import Snapshot
+from i24sim.scenarios.schema import Planner as PlannerKnobs
 from i24sim.tools.scoring.traffic import traffic_frame
+
+from .common import ReportError
 
 #: Estimates whose errors are reported (``planner.parquet`` columns) -> the method publishing it.
 ESTIMATE_LABELS = {**{col: method for method, col in ESTIMATES.items()}, "published": "published"}
@@ -194,3 +205,122 @@ def plot_update(folder: Path, out: Path, time_s: float | None = None, w_m: float
     fig.savefig(out, dpi=120)
     plt.close(fig)
     return out
+
+
+#: The estimator variants of ``i24sim study tse-estimators``: one ``[planner]`` factor at a time
+#: away from the defaults (name -> overrides).
+VARIANTS: dict[str, dict[str, float]] = {
+    "defaults": {},
+    "wave speed 12 km/h": {"wave_speed_kmh": 12.0},
+    "wave speed 24 km/h": {"wave_speed_kmh": 24.0},
+    "sigma 300 m": {"sigma_m": 300.0},
+    "tau 33 s": {"tau_s": 33.0},
+    "TSE weight 60 (a probe-minute)": {"tse_weight": 60.0},
+    "TSE weight 600": {"tse_weight": 600.0},
+}
+
+
+def replay_errors(
+    folder: Path, overrides: dict[str, float], warmup_s: float, truth: np.ndarray | None = None
+) -> dict[str, float | None]:
+    """The errors a planner run's estimates would have had with other ``[planner]`` values.
+
+    Args:
+        folder: a planner run's folder (``planner.parquet``, ``pings.parquet``, ``tse.parquet``).
+        overrides: ``[planner]`` keys to change (e.g. ``{"wave_speed_kmh": 12}``).
+        warmup_s: updates before this are left out [s].
+        truth: the run's true field (:func:`true_field`) when already computed.
+
+    Raises:
+        ReportError: the folder has no planner output.
+    """
+    run = RunFolder(folder)
+    if not run.has(PLANNER):
+        raise ReportError(f"{run.path}: no {PLANNER} (not a planner run)")
+    scenario = _knobs(run)
+    knobs = PlannerKnobs(**{**scenario["planner"], **overrides})
+    tse_knobs = scenario["tse"]
+    updates = run.table(PLANNER)
+    times = np.sort(updates["time"].unique())
+    length = float(run.json(MAINLINE)["length_m"])
+    planner = Planner(knobs, length, float(tse_knobs["period_s"]),
+                      float(tse_knobs["segment_length_m"]))  # fmt: skip
+    tse = run.table(TSE)
+    snaps = {t: g.sort_values("segment") for t, g in tse.groupby("time_published")}
+    published = np.array(sorted(snaps))
+    pings = run.table(PINGS)
+    pings = pings[pings["x"].notna()]
+    p_t = pings["time"].to_numpy(float)
+    p_x, p_v = pings["x"].to_numpy(float), pings["v"].to_numpy(float)
+    rows = []
+    for t in times:
+        k = np.searchsorted(published, t + 1e-6) - 1
+        if k >= 0:
+            g = snaps[published[k]]
+            centres = 0.5 * (g["x_start"] + g["x_end"]).to_numpy(float)
+            snap = Snapshot(float(published[k]), float(g["time_measured"].iloc[0]),
+                            g["speed"].to_numpy(float))  # fmt: skip
+            planner.take(centres, snap)
+        recent = (p_t > t - planner.asm.history_s - 1e-6) & (p_t <= t + 1e-6)
+        est, _, _ = planner.estimates(float(t), Data(p_x[recent], p_t[recent], p_v[recent]))
+        published_est = est[ESTIMATES[knobs.method]]
+        rows.append(pd.DataFrame({"time": t, "x": planner.grid, **est,
+                                  "published": published_est}))  # fmt: skip
+    table = pd.concat(rows, ignore_index=True)
+    if truth is None:
+        truth = true_field(traffic_frame(run.path), planner.grid, times, knobs.period_s)
+    return estimator_errors(table, truth, warmup_s, knobs.crossover_kmh / KMH)
+
+
+def estimator_study(folders: list[Path], warmup_s: float) -> pd.DataFrame:
+    """:data:`VARIANTS` replayed on each run: one row per (run, variant), RMSE [m/s]."""
+    rows = []
+    for folder in folders:
+        run = RunFolder(folder)
+        updates = run.table(PLANNER)
+        times = np.sort(updates["time"].unique())
+        x = updates.loc[updates["time"] == times[0], "x"].to_numpy(float)
+        period = float(_knobs(run)["planner"]["period_s"])
+        truth = true_field(traffic_frame(run.path), x, times, period)
+        for name, overrides in VARIANTS.items():
+            if "grid_m" in overrides or "period_s" in overrides:
+                raise ReportError(f"variant {name!r}: the grid and the period are fixed")
+            errors = replay_errors(folder, overrides, warmup_s, truth)
+            rows.append({"run": run.path.name, "variant": name, **errors})
+    return pd.DataFrame(rows)
+
+
+ESTIMATORS_MD, ESTIMATORS_CSV = "tse_estimators.md", "tse_estimators.csv"
+
+
+def write_estimator_study(folders: list[Path], out_dir: Path, warmup_s: float = 600.0) -> Path:
+    """``tse_estimators.md`` / ``.csv``: :data:`VARIANTS` replayed on planner runs, RMSE in km/h.
+
+    The table gives, per variant, the mean over the runs of each estimate's RMSE (all cells /
+    congested cells), so a change of one factor shows against the defaults.
+    """
+    table = estimator_study(folders, warmup_s)
+    out_dir.mkdir(parents=True, exist_ok=True)
+    table.to_csv(out_dir / ESTIMATORS_CSV, index=False)
+    names = [n for n in ESTIMATE_LABELS if n != "published"]
+    lines = [
+        "# The planner's estimators, one factor at a time (replayed, open loop)",
+        "",
+        f"{len(folders)} planner runs (`{'`, `'.join(Path(f).name for f in folders)}`), after"
+        f" {warmup_s:g} s: each run's recorded TSE snapshots and pings re-estimated with one"
+        " `[planner]` value changed, against the same true field. RMSE [km/h], mean over the"
+        " runs, all cells / congested cells (true speed below V_c).",
+        "",
+        "| variant | " + " | ".join(ESTIMATE_LABELS[n] for n in names) + " |",
+        "|---|" + "---:|" * len(names),
+    ]
+    for variant, group in table.groupby("variant", sort=False):
+        cells = []
+        for n in names:
+            all_ = group[f"rmse_{n}_ms"].astype(float).mean() * KMH
+            slow = group[f"rmse_{n}_congested_ms"].astype(float).mean() * KMH
+            cells.append(f"{all_:.1f} / {slow:.1f}")
+        lines.append(f"| {variant} | " + " | ".join(cells) + " |")
+    md = out_dir / ESTIMATORS_MD
+    md.write_text("\n".join(lines) + "\n")
+    return md

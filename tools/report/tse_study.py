@@ -150,7 +150,8 @@ def plot_study(summary: pd.DataFrame, out: Path) -> Path:
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    levels = list(dict.fromkeys(summary["level"]))
+    order = {"light": 0, "moderate": 1, "heavy": 2}
+    levels = sorted(dict.fromkeys(summary["level"]), key=lambda lv: order.get(lv, 3))
     panels = ((MPG, "MPG change [%]"), ("gain_travel_time_mean_s_pct", "travel time change [%]"),
               (_rmse_col("published"), "RMSE of the published profile [km/h]"))  # fmt: skip
     fig, axes = plt.subplots(len(panels), len(levels), figsize=(5.2 * len(levels), 9),

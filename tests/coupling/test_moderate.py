@@ -30,7 +30,8 @@ def test_demand_grows_with_level():
     [("penetration", 30, 5), ("tse_quality", 180, 5), ("lane_change", 90, 5),
      ("lane_change_quick", 30, 5), ("headline", 5, 5), ("levels", 15, 5), ("heavy", 3, 3),
      ("tse_planner", 120, 5), ("tse_planner_heavy", 120, 5), ("tse_planner_quick", 20, 5),
-     ("tse_planner_quick_d300", 2, 1), ("tse_planner_heavy_quick", 6, 2)],
+     ("tse_planner_quick_d300", 2, 1), ("tse_planner_heavy_quick", 6, 2),
+     ("tse_planner_quick_probes", 3, 3)],
 )  # fmt: skip
 def test_shipped_sweeps_validate(name, runs, seeds):
     p = plan(load_sweep(SCENARIO_DIR / "sweeps" / f"{name}.toml"))
@@ -60,7 +61,8 @@ def test_ten_moderate_minutes_controlled_no_collisions(tmp_path):
 
 def test_the_planner_sweeps_list_each_distinct_cell_once():
     for name in ("tse_planner", "tse_planner_heavy", "tse_planner_quick",
-                 "tse_planner_quick_d300", "tse_planner_heavy_quick"):
+                 "tse_planner_quick_d300", "tse_planner_heavy_quick",
+                 "tse_planner_quick_probes"):
         p = plan(load_sweep(SCENARIO_DIR / "sweeps" / f"{name}.toml"))
         assert len(set(p.controlled)) == len(p.runs), name  # no two cells are one simulation
         assert all(r.scenario.planner.period_s == 60 for r in p.runs)

@@ -109,6 +109,16 @@ def _knobs(run: RunFolder) -> dict:
     return json.loads((run.path.parent / "scenario.json").read_text())
 
 
+def run_truth(
+    run: RunFolder, updates: pd.DataFrame, frame: pd.DataFrame | None = None
+) -> tuple[np.ndarray, np.ndarray]:
+    """A planner run's update times [s] and its true field at them [m/s] (:func:`true_field`)."""
+    times = np.sort(updates["time"].unique())
+    x = updates.loc[updates["time"] == times[0], "x"].to_numpy(float)
+    frame = traffic_frame(run.path) if frame is None else frame
+    return times, true_field(frame, x, times, float(_knobs(run)["planner"]["period_s"]))
+
+
 def planner_metrics(folder: Path, warmup_s: float, frame: pd.DataFrame | None = None) -> dict:
     """A planner run's estimator errors and delivery counts (``score.json``'s ``planner``).
 
@@ -120,10 +130,7 @@ def planner_metrics(folder: Path, warmup_s: float, frame: pd.DataFrame | None = 
     run = RunFolder(folder)
     updates = run.table(PLANNER)
     knobs = _knobs(run)["planner"]
-    times = np.sort(updates["time"].unique())
-    x = updates.loc[updates["time"] == times[0], "x"].to_numpy(float)
-    frame = traffic_frame(run.path) if frame is None else frame
-    truth = true_field(frame, x, times, float(knobs["period_s"]))
+    _, truth = run_truth(run, updates, frame)
     out = estimator_errors(updates, truth, warmup_s, float(knobs["crossover_kmh"]) / KMH)
     summary = run.summary()
     sent = summary.get("profiles_sent") or 0
@@ -153,10 +160,8 @@ def plot_update(folder: Path, out: Path, time_s: float | None = None, w_m: float
     scenario = _knobs(run)
     knobs = scenario["planner"]
     period = float(knobs["period_s"])
-    times = np.sort(updates["time"].unique())
+    times, truth = run_truth(run, updates)
     x = updates.loc[updates["time"] == times[0], "x"].to_numpy(float)
-    frame = traffic_frame(run.path)
-    truth = true_field(frame, x, times, period)
     if time_s is None:
         warm = times >= float(scenario["simulation"]["warmup_s"])
         pick = np.where(warm, np.nanmean(np.where(np.isfinite(truth), truth, np.nan), axis=1),
@@ -277,11 +282,7 @@ def estimator_study(folders: list[Path], warmup_s: float) -> pd.DataFrame:
     rows = []
     for folder in folders:
         run = RunFolder(folder)
-        updates = run.table(PLANNER)
-        times = np.sort(updates["time"].unique())
-        x = updates.loc[updates["time"] == times[0], "x"].to_numpy(float)
-        period = float(_knobs(run)["planner"]["period_s"])
-        truth = true_field(traffic_frame(run.path), x, times, period)
+        _, truth = run_truth(run, run.table(PLANNER))
         for name, overrides in VARIANTS.items():
             if "grid_m" in overrides or "period_s" in overrides:
                 raise ReportError(f"variant {name!r}: the grid and the period are fixed")

@@ -226,7 +226,17 @@ class AV:
         "decel",
         choices=("decel", "emergency"),
         doc="braking bound of commands: av.decel for all (SUMO's bound), or av.emergency_decel"
-        " where eq. (4) asks for more (an AEB), av.decel for comfort",
+        " where eq. (4) asks for more, av.decel for comfort",
+    )
+    aeb: str = param(
+        "on",
+        choices=("on", "off"),
+        doc="automatic emergency braking: brakes up to av.emergency_decel when braking at"
+        " av.decel cannot keep av.aeb_margin_m to the leader (required deceleration,"
+        " Brannstrom et al. 2010); coupling/av/aeb.py, docs/safety.md",
+    )
+    aeb_margin_m: float = param(
+        2.0, lo=0.0, hi=20.0, unit="m", doc="gap the AEB keeps at standstill (Table I's s0)"
     )
 
 
@@ -537,6 +547,8 @@ _ADDED_KEYS: dict[tuple[str, str], Any] = {
     ("av", "radar_speed_std_ms"): 0.0,
     ("av", "sensing_delay_s"): 0.0,
     ("av", "safety_braking"): "decel",
+    ("av", "aeb"): "off",
+    ("av", "aeb_margin_m"): 2.0,
     ("controller", "deviations"): [],
     ("controller", "kind"): "two_layer",
     ("controller", "params"): {},

@@ -27,6 +27,7 @@ import math
 
 import numpy as np
 
+from i24sim.coupling.sumo.vehicle_types import brakes_itself
 from i24sim.scenarios.schema import AV
 
 
@@ -38,10 +39,12 @@ class Actuator:
         lag_s: time constant ``tau`` [s] of ``first_order``.
         jerk_limit: bound on the change of acceleration [m/s^3] (0 = none).
         dt: simulation step [s].
-        braking: ``(decel, emergency_decel)`` [m/s^2] when the actuation bounds braking itself
-            (``av.safety_braking = "emergency"``): comfort tracking at ``decel``, the safety
-            filter's braking down to ``emergency_decel``; ``None``: SUMO bounds every command
-            at the AV type's ``decel`` (speed mode 30).
+        braking: ``(decel, safety_decel)`` [m/s^2] when the AV bounds its braking itself
+            (:func:`~i24sim.coupling.sumo.vehicle_types.brakes_itself`: an AEB, or
+            ``av.safety_braking = "emergency"``): comfort tracking at ``decel``, the safety
+            filter's braking down to ``safety_decel`` (``emergency_decel`` with
+            ``"emergency"``, else ``decel``; the AEB brakes beyond it after this model);
+            ``None``: SUMO bounds every command at the AV type's ``decel`` (speed mode 30).
     """
 
     def __init__(
@@ -66,7 +69,10 @@ class Actuator:
     @classmethod
     def from_scenario(cls, av: AV, dt: float) -> Actuator:
         """The actuator of a scenario's ``[av]`` table."""
-        braking = (av.decel, av.emergency_decel) if av.safety_braking == "emergency" else None
+        braking = None
+        if brakes_itself(av):
+            safety = av.emergency_decel if av.safety_braking == "emergency" else av.decel
+            braking = (av.decel, safety)
         return cls(av.actuation, av.actuation_lag_s, av.jerk_limit, dt, braking)
 
     @property

@@ -26,10 +26,6 @@ import numpy as np
 #: How far ahead an AV looks for its leader [m]; beyond it the AV has no leader (s = inf).
 LEADER_LOOKAHEAD_M = 250.0
 
-#: Deceleration [m/s^2] at which a leader's stopping point is compared when a diverging leader
-#: hides the vehicle on the AV's own branch of a fork (the AV's commanded bound, ``av.decel``).
-FORK_STOP_DECEL = 3.0
-
 
 @dataclass
 class FleetState:
@@ -84,6 +80,9 @@ class AVFleet:
         dt: simulation step [s] (for the leader acceleration).
         forks: lanes that split into two inside the next junction: lane id -> (lane length
             [m], its internal lanes), see :meth:`i24sim.coupling.sumo.demand.Topology.forks`.
+        decel: the AVs' commanded braking bound ``av.decel`` [m/s^2]: the deceleration at
+            which stopping points are compared when a diverging leader hides the vehicle on
+            the AV's own branch of a fork.
     """
 
     api: Any
@@ -106,6 +105,7 @@ class AVFleet:
     leader_changes: list[tuple[float, str, str, str, float, float]] = field(default_factory=list)
     dt: float = 0.1
     forks: dict[str, tuple[float, tuple[str, ...]]] = field(default_factory=dict)
+    decel: float = 3.0
     _last_leader: dict[str, tuple[str, float, float]] = field(default_factory=dict)
     _lane_info: dict[str, dict[str, tuple[float, bool]]] = field(default_factory=dict)
     _bound: tuple | None = None
@@ -260,7 +260,7 @@ class AVFleet:
         vehicle only when the diverging leader has left its path (a cut-out). The nearest
         vehicle on the AV's branch (ahead on ``lane`` taking the AV's internal lane, on that
         internal lane, or on the lane after it) replaces the leader when its stopping point
-        ``s + v^2 / (2 b)`` (``b`` = :data:`FORK_STOP_DECEL`) is nearer. Returns ``(id, gap
+        ``s + v^2 / (2 b)`` (``b`` = :attr:`decel`) is nearer. Returns ``(id, gap
         [m])``.
         """
         veh = self.api.vehicle
@@ -291,7 +291,7 @@ class AVFleet:
                     best, best_gap = other, ahead
         if not best:
             return lid, gap
-        b2 = 2.0 * FORK_STOP_DECEL
+        b2 = 2.0 * self.decel
         if best_gap + veh.getSpeed(best) ** 2 / b2 < gap + veh.getSpeed(lid) ** 2 / b2:
             return best, max(best_gap, 0.0)
         return lid, gap

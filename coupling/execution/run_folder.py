@@ -34,6 +34,7 @@ CUT_INS = "cut_ins.parquet"  #: cut-ins in front of AVs
 COMMANDS = "commands.parquet"  #: every AV command (``--record-commands``)
 AV_STEPS = "av_steps.parquet"  #: every AV's state and applied command at every step
 COLLISIONS = "collisions.parquet"  #: the last 10 s of both vehicles of each collision (if any)
+AEB = "aeb.parquet"  #: every activation of the AVs' emergency braking (with ``av.aeb = "on"``)
 NOISE = "noise.parquet"  #: the drivers' injected acceleration noise (when recorded)
 LANE_CHANGE_EVENTS = "lane_change_events.parquet"  #: the platoon lane-change model's events
 PLATOON = "platoon.json"  #: platoon layout (leader, followers, road) of a platoon run

@@ -30,6 +30,7 @@ import pandas as pd
 
 from i24sim.controller import DESIRED_SPEED, SAFETY_SPEED, Observation
 from i24sim.coupling.av.actuation import Actuator
+from i24sim.coupling.av.aeb import EmergencyBrake
 from i24sim.coupling.av.fleet import AVFleet
 from i24sim.coupling.av.sensing import LeaderSensor
 from i24sim.coupling.execution import run_folder
@@ -40,10 +41,9 @@ from i24sim.coupling.loop.step_hook import StepHook
 from i24sim.coupling.sumo.run_files import RunFiles
 from i24sim.coupling.sumo.vehicle_types import (
     AV_LANE_CHANGE_MODES,
-    AV_SPEED_MODE,
-    AV_SPEED_MODE_OWN_BRAKING,
     AV_TYPE,
     HUMAN_TYPE,
+    av_speed_mode,
 )
 from i24sim.coupling.tse.files import make_tse_feed
 from i24sim.coupling.tse.planner import Delivery, Pings, Profile, SpeedPlanner, planner_rngs
@@ -132,13 +132,12 @@ class _Run:
         eligible = None
         if scenario.av.lane_change == "none":
             eligible = frozenset({f"{topo.upstream}__{topo.downstream}"})
-        own_braking = scenario.av.safety_braking == "emergency"
         self.fleet = AVFleet(
             api=api,
             offsets=topo.coord.offsets,
             every=self.every,
             av_type=AV_TYPE,
-            speed_mode=AV_SPEED_MODE_OWN_BRAKING if own_braking else AV_SPEED_MODE,
+            speed_mode=av_speed_mode(scenario.av),
             lane_change_mode=AV_LANE_CHANGE_MODES[scenario.av.lane_change],
             min_gap=scenario.drivers.min_gap,
             route_lanes={rid: topo.lanes_along(edges) for rid, edges in files.routes.items()},
@@ -147,6 +146,7 @@ class _Run:
             first_index=scenario.av.first_index,
             dt=dt,
             forks=topo.forks(),
+            decel=scenario.av.decel,
         )
         self.controller = make_controller(scenario, dt)
         knobs = scenario.planner
@@ -161,6 +161,7 @@ class _Run:
             self.pings = Pings(knobs, ping_rng)
         self.sensor = LeaderSensor.from_scenario(scenario.av, dt, scenario.seed)
         self.actuator = Actuator.from_scenario(scenario.av, dt)
+        self.aeb = EmergencyBrake.from_scenario(scenario.av, dt)
         self.trace = AVTrace()
         self.collisions = CollisionRecorder(api, dt)
         self.commands: list[pd.DataFrame] = []
@@ -248,6 +249,8 @@ class _Run:
         diagnostics = getattr(controller, "diagnostics", dict)() if wanted else {}
         v_fs = diagnostics.get(SAFETY_SPEED) if needs_safety else None
         v_cmd = self.actuator.apply(state.slots, state.v, v_law, v_fs)
+        if self.aeb is not None:
+            v_cmd = self.aeb.apply(obs.t, state, sensed, v_cmd)
         v_cmd = np.where(np.isnan(state.x) | state.must_change, -1.0, v_cmd)
         self.fleet.actuate(state.ids, v_cmd)
         self.trace.add(k - 1, state, v_cmd)
@@ -353,6 +356,8 @@ def _write_outputs(
     evidence = run.collisions.table(files.fcd, files.topology.coord.offsets)
     if evidence is not None:  # only a run with a collision has the file
         evidence.to_parquet(folder.file(run_folder.COLLISIONS), index=False)
+    if run.aeb is not None:
+        run.aeb.table().to_parquet(folder.file(run_folder.AEB), index=False)
     simulated = run.n_steps * dt
     summary = {
         "run": "controlled" if options.controlled else "baseline",
@@ -381,6 +386,7 @@ def _write_outputs(
         "tse_snapshots": len(tse.records),
         "profiles_sent": run.delivery.sent,
         "profiles_lost": run.delivery.lost,
+        **(run.aeb.summary() if run.aeb is not None else {}),
     }
     if run.planner is not None:
         summary["planner_updates"] = len(run.planner.rows)

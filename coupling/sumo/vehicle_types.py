@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from xml.sax.saxutils import quoteattr
 
-from i24sim.scenarios.schema import Scenario
+from i24sim.scenarios.schema import AV, Scenario
 
 HUMAN_TYPE = "human"
 AV_TYPE = "av"
@@ -16,10 +16,21 @@ AV_TYPE = "av"
 #: bit2 ON   - regard the AV type's maximum deceleration (commands cannot brake harder);
 #: bit3 ON   - regard right of way at junctions; bit4 ON - brake for red lights (none here).
 AV_SPEED_MODE = 30
-#: Speed mode with ``av.safety_braking = "emergency"``: 26 = 30 without bit 2, so SUMO does not
-#: clip braking at the AV type's ``decel``; the actuation model bounds it instead (comfort at
-#: ``decel``, the safety filter's braking at ``emergencyDecel``).
+#: Speed mode when the AV bounds its braking itself (:func:`av_speed_mode`): 26 = 30 without
+#: bit 2, so SUMO does not clip braking at the AV type's ``decel``; the actuation model bounds it
+#: instead (comfort at ``decel``; the AEB and, with ``av.safety_braking = "emergency"``, the
+#: safety filter down to ``emergencyDecel``).
 AV_SPEED_MODE_OWN_BRAKING = 26
+
+
+def brakes_itself(av: AV) -> bool:
+    """Whether the AV may brake beyond ``av.decel`` (an AEB, or the safety filter's braking)."""
+    return av.aeb != "off" or av.safety_braking == "emergency"
+
+
+def av_speed_mode(av: AV) -> int:
+    """SUMO speed mode of the AVs of ``[av]``."""
+    return AV_SPEED_MODE_OWN_BRAKING if brakes_itself(av) else AV_SPEED_MODE
 #: SUMO lane-change modes (bit field, TraCI docs "lane change mode") per AV policy.
 #: native 1621: SUMO default (strategic, cooperative, speed gain, keep right; respect others);
 #: strategic 1537: only the changes the route needs (strategic), no discretionary ones;

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import dataclasses
 import sys
 import textwrap
 
@@ -10,6 +11,7 @@ from scenario_helpers import _error, _write
 
 from i24sim.controller import ControllerParams
 from i24sim.scenarios.schema import (
+    AV,
     Scenario,
     ScenarioError,
     controller_params,
@@ -76,7 +78,8 @@ def _ctrl_file(tmp_path, params="", kind=KIND, name="c.toml"):
 
 
 def test_default_hash_unchanged_by_the_new_keys(tmp_path):
-    assert Scenario().hash == "8a43ef926d6cedef"  # the hash before controller.kind existed
+    # the hash before controller.kind existed (and the AEB: with it on, a different simulation)
+    assert dataclasses.replace(Scenario(), av=AV(aeb="off")).hash == "8a43ef926d6cedef"
     plain = load_scenario(_write(tmp_path, "a.toml", "[tse]\ndelay_s = 60\n"))
     explicit = load_scenario(
         _write(tmp_path, "b.toml", '[tse]\ndelay_s = 60\n[controller]\nkind = "two_layer"\n')

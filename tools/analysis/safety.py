@@ -81,7 +81,10 @@ def leader_view(trace: pd.DataFrame, length: float) -> pd.DataFrame:
 
 
 def run_metrics(folder: Path, length: float = 5.0) -> dict:
-    """One run folder's row: case, protocol, what happens, driver, the metrics, SUMO's collisions.
+    """One run folder's row: case, protocol, what happens, driver, metrics, AEB, SUMO's collisions.
+
+    ``aeb_activations`` and ``aeb_time_s`` (AV-seconds braked by the AEB) come from the run's
+    summary (0 for the human reference, which has none).
 
     Args:
         folder: a run folder of the harness (with the trace and ``safety_case.json``).
@@ -98,5 +101,7 @@ def run_metrics(folder: Path, length: float = 5.0) -> dict:
         "what": meta["what"],
         "driver": meta["driver"],
         **metrics,
+        "aeb_activations": int(summary.get("aeb_activations", 0)),
+        "aeb_time_s": float(summary.get("aeb_time_s", 0.0)),
         "sumo_collisions": int(summary["collisions"]),
     }

@@ -66,6 +66,8 @@ SUMMARY_KEYS = (
     "collisions",
     "teleports",
     "emergency_braking",
+    "aeb_activations",
+    "aeb_time_s",
     "lane_changes",
     "av_lane_changes",
     "cut_ins",

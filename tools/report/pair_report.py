@@ -392,6 +392,8 @@ RUN_ROWS = {
     "collisions": "collisions",
     "teleports": "teleports",
     "emergency_braking": "emergency braking",
+    "aeb_activations": "AEB activations",
+    "aeb_time_s": "AEB braking [AV-s]",
     "lane_changes": "lane changes",
     "cut_ins": "cut-ins into AV gaps",
     "wall_s": "wall time [s]",

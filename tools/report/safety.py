@@ -12,6 +12,7 @@ from pathlib import Path
 
 import pandas as pd
 
+from i24sim.coupling.safety.harness import HUMAN
 from i24sim.tools.analysis.safety import run_metrics
 from i24sim.tools.report.common import number
 
@@ -28,14 +29,15 @@ def safety_lines(table: pd.DataFrame) -> list[str]:
     """The Markdown table: one row per case and driver."""
     lines = [
         "| case | scenario | driver | collision | impact speed [m/s] | min gap [m] | min TTC [s] "
-        "| peak decel [m/s^2] |",
-        "|---|---|---|---|---:|---:|---:|---:|",
+        "| peak decel [m/s^2] | AEB [s] |",
+        "|---|---|---|---|---:|---:|---:|---:|---:|",
     ]
     for r in table.itertuples(index=False):
         lines.append(
             f"| {r.case} | {r.what} | {r.driver} "
             f"| {'**yes**' if r.collision else 'no'} | {number(r.impact_speed)} "
-            f"| {number(r.min_gap)} | {number(r.min_ttc)} | {number(r.peak_decel)} |"
+            f"| {number(r.min_gap)} | {number(r.min_ttc)} | {number(r.peak_decel)} "
+            f"| {number(r.aeb_time_s, 1) if r.driver != HUMAN else ''} |"
         )
     return lines
 

@@ -7,9 +7,10 @@ profile of :func:`speed_profile`), the gap-regulation term :func:`gap_regulation
 ``variant="authors"`` reproduces the authors' code. :mod:`.protocol` is the interface every
 controller the coupling runs follows (``Observation`` in, speed commands out); :mod:`.declare`
 declares and checks every parameter (the controllers', the scenario tables', the network
-facts'); :mod:`.registry` resolves ``controller.kind`` to a class, and :mod:`.baselines` holds
-Stern et al. (2018)'s reference controllers. Every function is vectorised over the AVs of a
-step (arrays of shape ``(n_av,)``).
+facts'); :mod:`.registry` resolves ``controller.kind`` to a class, :mod:`.baselines` holds
+Stern et al. (2018)'s reference controllers, and :mod:`.safety` puts eq. (4)'s safety filter on
+any controller's command (the baselines' ``safety = "eq4"``). Every function is vectorised over
+the AVs of a step (arrays of shape ``(n_av,)``).
 """
 
 from .baselines import FollowerStopper, PISaturation
@@ -25,12 +26,14 @@ from .protocol import (
     NoParams,
     Observation,
 )
+from .safety import SAFETY_LAYERS, SafetyLayer
 from .two_layer import TwoLayerController, slope_weights
 
 __all__ = [
     "DESIRED_SPEED",
     "DEVIATIONS",
     "KERNELS",
+    "SAFETY_LAYERS",
     "SAFETY_SPEED",
     "VARIANTS",
     "WINDOW_LENGTH",
@@ -44,6 +47,7 @@ __all__ = [
     "Param",
     "ParamError",
     "ProfileVersions",
+    "SafetyLayer",
     "SpeedProfile",
     "TwoLayerController",
     "check_fields",

@@ -25,6 +25,11 @@ last 38 s;
 ``beta = 1 - alpha / 2``, and the command is the recursion
 ``v_cmd <- beta (alpha v_target + (1 - alpha) v_l) + (1 - beta) v_cmd``.
 
+Safety layer (not in the paper): ``safety = "eq4"`` caps either command with the seed paper's
+safety filter, eq. (4) with Table III's ``s_min``, ``h_min``, ``tau_s`` (:mod:`.safety`), the
+filter the two-layer controller has inside eq. (5); the default ``"none"`` is the law as
+published.
+
 Where the values come from: the paper's sections on the two controllers. The constants were
 checked against two public implementations of the paper: Flow's ``FollowerStopper`` and
 ``PISaturation`` (flow-project/flow, ``flow/controllers/velocity_controllers.py``) and the
@@ -44,6 +49,7 @@ from .declare import check_fields, param
 from .kernels import ProfileVersions
 from .params import SPEED_CAP, WINDOW_LENGTH
 from .protocol import DESIRED_SPEED, BaseController, Observation
+from .safety import SafetyLayer, safety_param
 
 # ---- FollowerStopper constants ------------------------------------------------------------------
 
@@ -138,10 +144,12 @@ def _leader_view(s: np.ndarray, v_l: np.ndarray) -> tuple[np.ndarray, np.ndarray
 
 
 class _SternController(BaseController):
-    """A controller of Stern et al. 2018: typed ``params``, and one ``v_des`` per AV to report.
+    """A controller of Stern et al. 2018: typed ``params``, ``v_des`` to report, a safety layer.
 
-    Subclasses set ``Params`` and, in :meth:`step`, ``_v_des`` (what :meth:`diagnostics`
-    reports).
+    Subclasses set ``Params`` (with a ``safety`` field) and, in :meth:`step`, ``_v_des`` (what
+    :meth:`diagnostics` reports), and pass their commands through :meth:`_safe`: the
+    :class:`~.safety.SafetyLayer` ``params.safety`` names (``"eq4"``: eq. (4)'s filter, whose
+    safety speed :meth:`diagnostics` then reports as well).
 
     Args:
         params: an instance of ``Params`` (the paper's values when omitted).
@@ -154,10 +162,20 @@ class _SternController(BaseController):
     def __init__(self, params: Any = None, *, dt: float = 0.1) -> None:
         super().__init__(params, dt=dt)
         self._v_des = np.empty(0)  # [m/s] v_des of the last step, one per AV
+        self.safety = SafetyLayer(self.params.safety)
+        """The safety layer on the commands (eq. (4)'s filter or none, ``params.safety``)."""
+
+    def _safe(self, obs: Observation, cmd: np.ndarray) -> np.ndarray:
+        """The commands [m/s] after the safety layer (``cmd`` itself with ``safety = "none"``)."""
+        return self.safety.apply(obs, cmd)
 
     def diagnostics(self) -> dict[str, np.ndarray]:
-        """``v_des`` [m/s] of the last step, per AV (see the subclass for what it is)."""
-        return {DESIRED_SPEED: self._v_des}
+        """``v_des`` [m/s] of the last step per AV, and ``v_safety`` with ``safety = "eq4"``.
+
+        ``v_des`` is the subclass's desired speed; ``v_safety`` the safety speed ``v_fs`` of
+        eq. (4) [m/s] (``inf`` without leader).
+        """
+        return {DESIRED_SPEED: self._v_des, **self.safety.diagnostics()}
 
 
 # ---- FollowerStopper ----------------------------------------------------------------------------
@@ -181,6 +199,8 @@ class FollowerStopperParams:
             3000).
         v_max: cap of ``U`` and of the command [m/s] (not in the paper; 40 as the two-layer
             controller).
+        safety: safety layer on the command (not in the paper): ``"none"`` (default, the law
+            as published) or ``"eq4"`` (the seed paper's eq. (4) filter, :mod:`.safety`).
 
     Raises:
         ValueError: for a value out of its range, or thresholds that could cross:
@@ -217,6 +237,7 @@ class FollowerStopperParams:
     v_max: float = param(
         SPEED_CAP, lo=0.0, hi=100.0, lo_open=True, unit="m/s", doc="cap of U and the command"
     )
+    safety: str = safety_param()
 
     def __post_init__(self) -> None:
         check_fields(self)
@@ -305,8 +326,11 @@ class FollowerStopper(_SternController):
       in the two-layer controller. ``U`` is clipped to ``[0, v_max]``.
     - No leader (``s = inf``, ``v_l`` NaN): the command is ``U`` (the limit ``s -> inf``).
     - The command is capped at ``v_max`` (not in the paper) and is never negative.
+    - ``safety = "eq4"`` (not in the paper): the command is then capped by the safety filter of
+      the seed paper's eq. (4), ``min(v_c, max(0, v_fs))`` (:mod:`.safety`).
 
-    :meth:`diagnostics` reports ``U`` per AV as ``v_des``. There is no safety speed to report.
+    :meth:`diagnostics` reports ``U`` per AV as ``v_des``, and with ``safety = "eq4"`` eq. (4)'s
+    ``v_fs`` as ``v_safety`` (none without the filter).
 
     Args:
         params: a :class:`FollowerStopperParams` (the paper's values when omitted).
@@ -363,7 +387,7 @@ class FollowerStopper(_SternController):
         """FollowerStopper commands [m/s] for the AVs of ``obs``, in ``[0, v_max]``."""
         u = self.desired_speed(obs.x, obs.v, obs.profile)
         self._v_des = u
-        return follower_stopper_speed(obs.s, obs.v, obs.v_l, u, self.params)
+        return self._safe(obs, follower_stopper_speed(obs.s, obs.v, obs.v_l, u, self.params))
 
 
 # ---- PI with saturation -------------------------------------------------------------------------
@@ -383,6 +407,8 @@ class PISaturationParams:
             (paper: 2).
         safe_gap: floor of ``dx_s`` [m] (paper: 4).
         v_max: cap of the command [m/s] (not in the paper; 40 as the two-layer controller).
+        safety: safety layer on the command (not in the paper): ``"none"`` (default, the law
+            as published) or ``"eq4"`` (the seed paper's eq. (4) filter, :mod:`.safety`).
 
     Raises:
         ValueError: for a value out of its range, or ``g_l >= g_u``.
@@ -404,6 +430,7 @@ class PISaturationParams:
     v_max: float = param(
         SPEED_CAP, lo=0.0, hi=100.0, lo_open=True, unit="m/s", doc="cap of the command"
     )
+    safety: str = safety_param()
 
     def __post_init__(self) -> None:
         check_fields(self)
@@ -478,9 +505,14 @@ class PISaturation(_SternController):
       (``v_target = U + v_catch``, ``alpha = 1``).
     - The stored previous command is the clipped one (in ``[0, v_max]``; the cap is not in the
       paper). ``x`` is not used (the law needs no TSE).
+    - ``safety = "eq4"`` (not in the paper): the command is capped by the safety filter of the
+      seed paper's eq. (4), ``min(v_cmd, max(0, v_fs))`` (:mod:`.safety`), and the *filtered*
+      command is the one stored as the previous command: the recursion's ``v_cmd`` is the
+      command the AV applies. (Keeping the unfiltered one would let the memory stay at speed
+      while the filter brakes, and the command jump back up when the filter lets go.)
 
-    :meth:`diagnostics` reports ``v_target`` per AV as ``v_des``. There is no safety speed to
-    report.
+    :meth:`diagnostics` reports ``v_target`` per AV as ``v_des``, and with ``safety = "eq4"``
+    eq. (4)'s ``v_fs`` as ``v_safety`` (none without the filter).
 
     Args:
         params: a :class:`PISaturationParams` (the paper's values when omitted).
@@ -542,7 +574,7 @@ class PISaturation(_SternController):
         slots = slots.astype(np.intp, copy=False)
         if n == 0:
             self._v_des = np.empty(0)
-            return np.empty(0)
+            return self._safe(obs, np.empty(0))
         if slots.min() < 0 or np.unique(slots).size != n:
             raise ValueError("slots must be unique non-negative integers (one per AV)")
         self._grow(int(slots.max()) + 1)
@@ -570,6 +602,7 @@ class PISaturation(_SternController):
         u = self._sum[slots] / self._count[slots]
 
         cmd, v_target = pi_saturation_blend(obs.s, v, obs.v_l, u, self._prev[slots], self.params)
+        cmd = self._safe(obs, cmd)  # the command the AV applies, also the recursion's memory
         self._prev[slots] = cmd
         self._v_des = v_target
         return cmd

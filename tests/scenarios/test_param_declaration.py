@@ -47,6 +47,13 @@ def test_shipped_scenario_hash_unchanged(name):
     assert scenario_from_dict(scenario.to_dict()).hash == scenario.hash
 
 
+@pytest.mark.parametrize("name", sorted(RECORDED["files_aeb_off"]))
+def test_shipped_scenario_without_aeb_keeps_its_old_hash(name):
+    """With the AEB off a shipped file is the simulation from before the AEB: the same hash."""
+    scenario = load_scenario(SCENARIO_DIR / name, {"av.aeb": "off"})
+    assert scenario.hash == RECORDED["files_aeb_off"][name]
+
+
 @pytest.mark.parametrize("name", sorted(RECORDED["sweeps"]))
 def test_shipped_sweep_cell_hashes_unchanged(name):
     hashes = [spec.scenario.hash for spec in expand(load_sweep(SCENARIO_DIR / name))]

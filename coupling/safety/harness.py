@@ -66,17 +66,34 @@ BASE_SCENARIO = "paper_platoon.toml"
 """The scenario the harness starts from: Table I humans and the shipped AV settings."""
 
 
-def case_scenario(c: SafetyCase, driver: str) -> Scenario:
-    """The scenario of one case and driver (``HUMAN`` or a ``controller.kind``).
+#: Suffix of a driver with the eq. (4) safety layer (``controller.params.safety = "eq4"``).
+EQ4_SUFFIX = "+eq4"
 
-    Noise-free humans, every counted vehicle an AV (the VUT is the only one), no FCD.
+
+def default_drivers() -> list[str]:
+    """The human reference, every shipped controller, and each with an optional safety layer."""
+    from dataclasses import fields
+
+    from i24sim.controller.registry import BUILTIN
+
+    layered = [k + EQ4_SUFFIX for k, cls in BUILTIN.items()
+               if "safety" in {f.name for f in fields(cls.Params)}]  # fmt: skip
+    return [HUMAN, *BUILTIN, *layered]
+
+
+def case_scenario(c: SafetyCase, driver: str, overrides: dict | None = None) -> Scenario:
+    """The scenario of one case and driver (``HUMAN``, a ``controller.kind``, or ``KIND+eq4``).
+
+    Noise-free humans, every counted vehicle an AV (the VUT is the only one), no FCD; then
+    ``overrides`` (dotted keys, e.g. ``{"av.aeb": "off"}``).
     """
-    kind = "two_layer" if driver == HUMAN else driver
+    kind = "two_layer" if driver == HUMAN else driver.removesuffix(EQ4_SUFFIX)
+    layer = {"controller.params.safety": "eq4"} if driver.endswith(EQ4_SUFFIX) else {}
     return load_scenario(
         BASE_SCENARIO,
         {"simulation.horizon_s": c.horizon_s, "drivers.noise": "none", "drivers.noise_params": {},
          "av.penetration": 1.0, "av.first_index": 1, "av.lane_change": "strategic",
-         "controller.kind": kind, "outputs.fcd": False},
+         "controller.kind": kind, "outputs.fcd": False, **layer, **(overrides or {})},
     )  # fmt: skip
 
 
@@ -202,10 +219,13 @@ class TargetScript(StepHook):
         return {"safety_case": self.case.name, "target_lane_changes": sorted(self.moved)}
 
 
-def run_case(name: str, driver: str, folder: Path) -> dict:
-    """Run one case with one driver into ``folder`` (in this process); returns the summary."""
+def run_case(name: str, driver: str, folder: Path, overrides: dict | None = None) -> dict:
+    """Run one case with one driver into ``folder`` (in this process); returns the summary.
+
+    ``overrides`` (dotted keys) apply to the drivers with a controller (not the human).
+    """
     c = case(name)
-    scenario = case_scenario(c, driver)
+    scenario = case_scenario(c, driver, overrides if driver != HUMAN else None)
     files = write_case_files(c, scenario, folder)
     run_folder.write_json(folder / CASE_FILE, {"case": name, "driver": driver,
                                                "protocol": c.protocol, "what": c.what})  # fmt: skip
@@ -213,7 +233,7 @@ def run_case(name: str, driver: str, folder: Path) -> dict:
     return run_simulation(scenario, files, RunOptions(controlled=driver != HUMAN), [hook])
 
 
-def run_case_process(name: str, driver: str, folder: Path) -> None:
+def run_case_process(name: str, driver: str, folder: Path, overrides: dict | None = None) -> None:
     """Run one case in a fresh process (its log: ``folder/run.log``).
 
     Raises:
@@ -221,7 +241,8 @@ def run_case_process(name: str, driver: str, folder: Path) -> None:
     """
     folder.mkdir(parents=True, exist_ok=True)
     job = folder / "safety_job.json"
-    job.write_text(json.dumps({"case": name, "driver": driver, "folder": str(folder)}))
+    job.write_text(json.dumps({"case": name, "driver": driver, "folder": str(folder),
+                               "overrides": overrides or {}}))  # fmt: skip
     log = folder / run_folder.LOG
     with log.open("w") as fh:
         proc = subprocess.run([sys.executable, "-m", "i24sim.coupling.safety.harness", str(job)],
@@ -231,8 +252,16 @@ def run_case_process(name: str, driver: str, folder: Path) -> None:
         raise RuntimeError(f"safety case {name} ({driver}) failed: {lines[-1]}")
 
 
-def run_cases(names: Sequence[str], drivers: Sequence[str], out: Path, jobs: int = 2) -> list[Path]:
+def run_cases(
+    names: Sequence[str],
+    drivers: Sequence[str],
+    out: Path,
+    jobs: int = 2,
+    overrides: dict | None = None,
+) -> list[Path]:
     """Run every case with every driver, ``jobs`` processes at a time, into ``out/CASE/DRIVER``.
+
+    ``overrides`` (dotted keys, e.g. ``{"av.aeb": "off"}``) apply to every controlled driver.
 
     Returns the run folders in case order, then driver order.
 
@@ -242,7 +271,8 @@ def run_cases(names: Sequence[str], drivers: Sequence[str], out: Path, jobs: int
     pairs = [(name, driver) for name in names for driver in drivers]
     folders = [Path(out) / name / driver for name, driver in pairs]
     with ThreadPoolExecutor(max_workers=max(1, jobs)) as pool:
-        futures = [pool.submit(run_case_process, n, d, Path(out) / n / d) for n, d in pairs]
+        futures = [pool.submit(run_case_process, n, d, Path(out) / n / d, overrides)
+                   for n, d in pairs]  # fmt: skip
         for future in futures:
             future.result()
     return folders
@@ -255,7 +285,7 @@ def main(argv: list[str] | None = None) -> int:
         print("usage: python -m i24sim.coupling.safety.harness JOB.json", file=sys.stderr)
         return 2
     job = json.loads(Path(args[0]).read_text())
-    run_case(job["case"], job["driver"], Path(job["folder"]))
+    run_case(job["case"], job["driver"], Path(job["folder"]), job.get("overrides"))
     return 0
 
 

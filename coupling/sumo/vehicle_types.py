@@ -31,6 +31,8 @@ def brakes_itself(av: AV) -> bool:
 def av_speed_mode(av: AV) -> int:
     """SUMO speed mode of the AVs of ``[av]``."""
     return AV_SPEED_MODE_OWN_BRAKING if brakes_itself(av) else AV_SPEED_MODE
+
+
 #: SUMO lane-change modes (bit field, TraCI docs "lane change mode") per AV policy.
 #: native 1621: SUMO default (strategic, cooperative, speed gain, keep right; respect others);
 #: strategic 1537: only the changes the route needs (strategic), no discretionary ones;

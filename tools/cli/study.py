@@ -90,6 +90,17 @@ def register(sub: argparse._SubParsersAction) -> None:
     ab.add_argument("--out", type=Path, default=Path("runs/ablation"), help="output folder")
     ab.set_defaults(func=_platoon_ablation)
     _register_safety(kinds)
+    ss = kinds.add_parser(
+        "safety-stress",
+        help="a batch's collisions, AEB activations and hard brakings per AV-hour, per cell",
+        description="""Reads any `i24sim batch` folder (e.g. of scenarios/sweeps/safety_stress.toml)
+        and writes safety_stress.md and safety_stress.csv next to it (or into --out): per cell,
+        AV-hours, collisions, AEB activations and braking time, AV hard brakings (beyond
+        av.decel), each per AV-hour.""",
+    )
+    ss.add_argument("results", type=Path, help="batch folder")
+    ss.add_argument("--out", type=Path, help="output folder (default: the batch folder)")
+    ss.set_defaults(func=_safety_stress)
 
 
 def _register_safety(kinds: argparse._SubParsersAction) -> None:
@@ -104,7 +115,9 @@ def _register_safety(kinds: argparse._SubParsersAction) -> None:
     )
     sa.add_argument("--out", type=Path, default=Path("runs/safety"), help="output folder")
     sa.add_argument("--controllers", nargs="+", metavar="KIND",
-                    help="controller kinds (default: every shipped one)")  # fmt: skip
+                    help="controller kinds, KIND+eq4 with the eq. (4) safety layer (default: every"
+                    " shipped one, and each baseline with the layer)")  # fmt: skip
+    add_overrides(sa, "scenario override for every controlled run (e.g. av.aeb=off)")
     sa.add_argument("--cases", nargs="+", metavar="NAME", help="case names (default: all)")
     sa.add_argument("--no-human", action="store_true", help="leave out the human reference")
     sa.add_argument("--jobs", type=int, default=2, help="simulations at a time (default 2)")
@@ -112,17 +125,29 @@ def _register_safety(kinds: argparse._SubParsersAction) -> None:
 
 
 def _safety(args: argparse.Namespace) -> int:
-    from i24sim.controller.registry import BUILTIN
     from i24sim.coupling.safety.cases import CASES, case
-    from i24sim.coupling.safety.harness import HUMAN, run_cases
+    from i24sim.coupling.safety.harness import HUMAN, case_scenario, default_drivers, run_cases
+    from i24sim.scenarios.loader import parse_overrides
     from i24sim.tools.report.safety import write_safety
 
     names = [case(n).name for n in args.cases] if args.cases else [c.name for c in CASES]
-    drivers = ([] if args.no_human else [HUMAN]) + list(args.controllers or BUILTIN)
-    folders = run_cases(names, drivers, args.out / "runs", jobs=args.jobs)
+    controllers = args.controllers or [d for d in default_drivers() if d != HUMAN]
+    drivers = ([] if args.no_human else [HUMAN]) + list(controllers)
+    overrides = parse_overrides(args.overrides)
+    for driver in controllers:  # bad input fails here, in one line, before any simulation
+        case_scenario(case(names[0]), driver, overrides)
+    folders = run_cases(names, drivers, args.out / "runs", jobs=args.jobs, overrides=overrides)
     md, csv = write_safety(folders, args.out)
     print(md.read_text())
     print(f"wrote {md} and {csv}")
+    return 0
+
+
+def _safety_stress(args: argparse.Namespace) -> int:
+    from i24sim.tools.report.safety_stress import write_stress
+
+    md = write_stress(args.results, args.out)
+    print(md.read_text())
     return 0
 
 

@@ -95,6 +95,7 @@ class EmergencyBrake:
         self.events: list[tuple] = []
         self.active_steps = 0  # AV-steps braked by the AEB
         self.peak_decel = 0.0  # [m/s^2] largest deceleration the AEB asked for
+        self.last_active = np.zeros(0, dtype=bool)  # per AV of the last call: it braked
 
     @classmethod
     def from_scenario(cls, av: AV, dt: float) -> EmergencyBrake | None:
@@ -122,6 +123,7 @@ class EmergencyBrake:
         conflict = np.isfinite(s) & (v > v_l) & (a_req > 0.0)
         active = (a_req > self.decel) | (was & conflict)
         self._active[slots] = active
+        self.last_active = active
         if not active.any():
             return v_cmd
         for k in np.flatnonzero(active & ~was):

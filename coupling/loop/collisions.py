@@ -32,9 +32,10 @@ import pandas as pd
 WINDOW_S = 10.0
 #: At most this many collisions get evidence per run (later ones only count in the summary).
 MAX_COLLISIONS = 20
-#: Who set an AV's applied command (``mode`` column): SUMO's own model (command -1), the safety
-#: speed of eq. (4), or the law's command as the actuation model tracks it.
-MODES = ("sumo", "safety", "track")
+#: Who set an AV's applied command (``mode`` column): SUMO's own model (command -1), the AV's
+#: emergency brake (``av.aeb``), the safety speed of eq. (4), or the law's command as the
+#: actuation model tracks it.
+MODES = ("sumo", "aeb", "safety", "track")
 
 COLUMNS = [
     "collision", "collision_time", "collision_lane", "collision_kind", "impact_speed", "role",
@@ -99,9 +100,12 @@ class CollisionRecorder:
         self._av_rows: list[pd.DataFrame] = []
         self._last_contact: dict[frozenset[str], float] = {}
 
-    def add_step(self, t: float, state, v_law, command, v_fs) -> None:
-        """Keep one step of the AVs (``state`` a ``FleetState``; arrays per AV) [s, m/s]."""
-        self._steps.append((t, state, v_law, command, v_fs))
+    def add_step(self, t: float, state, v_law, command, v_fs, aeb=None) -> None:
+        """Keep one step of the AVs (``state`` a ``FleetState``; arrays per AV) [s, m/s].
+
+        ``aeb``: per AV, whether its emergency brake acted this step (None: no AEB).
+        """
+        self._steps.append((t, state, v_law, command, v_fs, aeb))
 
     def check(self, t: float) -> None:
         """Record the collisions of the last SUMO step (``t``: its state's label time [s])."""
@@ -140,7 +144,7 @@ class CollisionRecorder:
     def _av_history(self, vid: str) -> pd.DataFrame | None:
         """The buffered steps of AV ``vid`` (None when it is no AV of the buffer)."""
         rows = []
-        for t, state, v_law, command, v_fs in self._steps:
+        for t, state, v_law, command, v_fs, aeb in self._steps:
             try:
                 i = state.ids.index(vid)
             except ValueError:
@@ -149,7 +153,7 @@ class CollisionRecorder:
             cmd = float(command[i])
             rows.append((round(t, 6), vid, float(state.x[i]), float(state.v[i]),
                          state.leaders[i], float(state.s[i]), float(v_law[i]), cmd, fs,
-                         _mode(cmd, fs)))  # fmt: skip
+                         _mode(cmd, fs, aeb is not None and bool(aeb[i]))))  # fmt: skip
         if not rows:
             return None
         cols = ["time", "id", "x", "speed", "leader", "gap", "v_law", "command",
@@ -201,10 +205,12 @@ class CollisionRecorder:
         return table.reset_index(drop=True)
 
 
-def _mode(command: float, v_fs: float) -> str:
+def _mode(command: float, v_fs: float, aeb: bool = False) -> str:
     """Who set an applied command (see :data:`MODES`)."""
     if command < 0:
         return "sumo"
+    if aeb:
+        return "aeb"
     if np.isfinite(v_fs) and abs(command - max(0.0, v_fs)) < 1e-6:
         return "safety"
     return "track"

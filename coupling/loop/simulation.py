@@ -254,7 +254,8 @@ class _Run:
         v_cmd = np.where(np.isnan(state.x) | state.must_change, -1.0, v_cmd)
         self.fleet.actuate(state.ids, v_cmd)
         self.trace.add(k - 1, state, v_cmd)
-        self.collisions.add_step(obs.t, state, v_law.copy(), v_cmd, v_fs)
+        aeb = self.aeb.last_active if self.aeb is not None else None
+        self.collisions.add_step(obs.t, state, v_law.copy(), v_cmd, v_fs, aeb)
         if self.options.record_commands:
             v_des = diagnostics.get(DESIRED_SPEED, np.full(len(v_cmd), np.nan))
             self.commands.append(

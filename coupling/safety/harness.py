@@ -24,11 +24,13 @@ import subprocess
 import sys
 from collections.abc import Sequence
 from concurrent.futures import ThreadPoolExecutor
+from dataclasses import fields
 from pathlib import Path
 from xml.sax.saxutils import quoteattr
 
 import pandas as pd
 
+from i24sim.controller.registry import BUILTIN
 from i24sim.coupling.execution import run_folder
 from i24sim.coupling.loop.simulation import RunOptions, run_simulation
 from i24sim.coupling.loop.step_hook import StepHook
@@ -72,10 +74,6 @@ EQ4_SUFFIX = "+eq4"
 
 def default_drivers() -> list[str]:
     """The human reference, every shipped controller, and each with an optional safety layer."""
-    from dataclasses import fields
-
-    from i24sim.controller.registry import BUILTIN
-
     layered = [k + EQ4_SUFFIX for k, cls in BUILTIN.items()
                if "safety" in {f.name for f in fields(cls.Params)}]  # fmt: skip
     return [HUMAN, *BUILTIN, *layered]

@@ -19,7 +19,8 @@ pytestmark = pytest.mark.sumo
 DT = 0.1
 SHORT = ["simulation.horizon_s=60", "platoon.followers=60", 'platoon.severity="heavy"',
          "platoon.leader_seed=3"]  # fmt: skip
-LEGACY = ['av.actuation="instant"', 'av.leader_accel="instant"', 'platoon.initial_gap="time_gap"']
+LEGACY = ['av.actuation="instant"', 'av.leader_accel="instant"', 'platoon.initial_gap="time_gap"',
+          'av.aeb="off"']  # fmt: skip
 #: Fingerprints of the SHORT platoon made by commit 896e1e2 (before the actuation and sensing
 #: models existed): scenario hash, then per run the FCD rows and a SHA-256 of its time, speed,
 #: position and id columns (sorted by time and id).
@@ -59,21 +60,31 @@ def _av_accel(run) -> tuple[np.ndarray, np.ndarray]:
 
 @pytest.fixture(scope="module")
 def heavy(tmp_path_factory):
-    """Mixed-autonomy runs behind a heavy synthetic leader: the old models and the defaults."""
+    """Mixed-autonomy runs behind a heavy synthetic leader: the old models, the defaults, and the
+    defaults without the AEB."""
     base = ["simulation.horizon_s=240", "platoon.followers=100", 'platoon.severity="heavy"',
             "platoon.leader_seed=3"]  # fmt: skip
     root = tmp_path_factory.mktemp("av_models")
     opts = PairOptions(jobs=1, kinds=("controlled",))
     runs = {}
-    for name, extra in (("instant", LEGACY[:2]), ("defaults", [])):
+    for name, extra in (("instant", LEGACY[:2]), ("defaults", []), ("no_aeb", LEGACY[3:])):
         scenario = load_scenario("paper_platoon.toml", [*base, *extra])
         runs[name] = run_pair(scenario, root / name, opts) / "controlled"
     return runs
 
 
+def test_an_aeb_that_never_engages_changes_nothing(heavy):
+    summary = json.loads((heavy["defaults"] / "summary.json").read_text())
+    assert summary["aeb_activations"] == 0 and summary["aeb_time_s"] == 0.0
+    assert "aeb_activations" not in json.loads((heavy["no_aeb"] / "summary.json").read_text())
+    # speed mode 26 with the actuation's own bound at av.decel: the same simulation, bit for bit
+    on, off = (pd.read_parquet(heavy[k] / "fcd.parquet") for k in ("defaults", "no_aeb"))
+    assert _fingerprint(on) == _fingerprint(off)
+
+
 def test_default_actuation_and_sensing_remove_the_av_zig_zag(heavy):
     stats = {}
-    for name, run in heavy.items():
+    for name, run in (("instant", heavy["instant"]), ("defaults", heavy["defaults"])):
         a0, a1 = _av_accel(run)
         stats[name] = (np.corrcoef(a0, a1)[0, 1], np.mean(np.sign(a0) != np.sign(a1)))
     # the old model: the command alternates step to step (lag-1 autocorrelation < 0)

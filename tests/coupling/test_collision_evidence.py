@@ -8,7 +8,7 @@ import textwrap
 import numpy as np
 import pytest
 
-from i24sim.coupling.execution.run_folder import COLLISIONS, PairFolder
+from i24sim.coupling.execution.run_folder import AEB, COLLISIONS, PairFolder
 from i24sim.coupling.runner import PairOptions, run_pair
 from i24sim.scenarios.schema import load_scenario
 from i24sim.tools.analysis.collisions import collision_evidence
@@ -16,7 +16,8 @@ from i24sim.tools.report.collisions import collision_lines, write_collision_figu
 
 pytestmark = pytest.mark.sumo
 
-#: A broken controller: full speed whatever is ahead (speed mode 30: SUMO does not save it).
+#: A broken controller: full speed whatever is ahead (with the AEB off nothing saves it: SUMO's
+#: safe-speed check is off for AVs).
 BROKEN = """
 import numpy as np
 
@@ -29,8 +30,7 @@ class FullSpeed(BaseController):
 """
 
 
-@pytest.fixture(scope="module")
-def crashed(tmp_path_factory):
+def _broken_run(tmp_path_factory, extra: list[str]) -> PairFolder:
     tmp = tmp_path_factory.mktemp("collision")
     (tmp / "broken_ctrl.py").write_text(textwrap.dedent(BROKEN))
     with pytest.MonkeyPatch.context() as mp:
@@ -38,10 +38,27 @@ def crashed(tmp_path_factory):
         scenario = load_scenario(
             "paper_platoon.toml",
             ["simulation.horizon_s=30", "simulation.warmup_s=5", "platoon.followers=30",
-             'platoon.initial_gap="time_gap"', 'controller.kind="broken_ctrl:FullSpeed"'],
+             'platoon.initial_gap="time_gap"', 'controller.kind="broken_ctrl:FullSpeed"',
+             *extra],
         )  # fmt: skip
         out = run_pair(scenario, tmp / "pair", PairOptions())
     return PairFolder(out)
+
+
+@pytest.fixture(scope="module")
+def crashed(tmp_path_factory):
+    return _broken_run(tmp_path_factory, ['av.aeb="off"'])
+
+
+def test_the_aeb_saves_the_broken_controller(tmp_path_factory):
+    run = _broken_run(tmp_path_factory, []).run("controlled")  # the AEB on: the default
+    summary = run.summary()
+    assert summary["collisions"] == 0 and not run.has(COLLISIONS)
+    events = run.table(AEB)
+    assert summary["aeb_activations"] == len(events) >= 1
+    assert summary["aeb_time_s"] > 0 and 3.0 < summary["aeb_peak_decel"] <= 9.0
+    assert events.av.unique().tolist() == ["f025"] and (events.leader == "f024").all()
+    assert (events.a_req > 3.0).all()  # it engages only beyond the comfort bound
 
 
 def test_the_collision_run_writes_the_last_ten_seconds_of_both_vehicles(crashed):

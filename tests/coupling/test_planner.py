@@ -204,8 +204,8 @@ def test_the_planner_needs_the_network():
 
 
 def test_the_default_planner_keeps_every_scenario_hash():
-    base = load_scenario("i24_moderate.toml")
-    assert base.hash == "4b426bee7fa8ac53"  # the hash before the planner existed
+    base = load_scenario("i24_moderate.toml", ['av.aeb="off"'])
+    assert base.hash == "4b426bee7fa8ac53"  # the hash before the planner (and the AEB) existed
     assert load_scenario("i24_moderate.toml", ["planner.period_s=60"]).hash != base.hash
 
 

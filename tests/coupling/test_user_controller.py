@@ -75,8 +75,12 @@ def test_user_controller_on_the_platoon(tmp_path, user_module):
     # the law the loop applied is the user's, on what the AVs sensed
     np.testing.assert_allclose(commands.v_law, _expected(commands, 0.3, 1.5, 30.0), atol=1e-9)
     np.testing.assert_allclose(commands.v_des, commands.v_law, atol=1e-9)
-    # instant actuation: SUMO was sent exactly the law's speed
-    np.testing.assert_allclose(commands.v_cmd, commands.v_law, atol=1e-9)
+    # instant actuation: SUMO was sent the law's speed, braking bounded at av.decel (3 m/s^2)
+    # by the actuation itself (the AEB never engaged)
+    assert run.summary()["aeb_activations"] == 0
+    bounded = np.maximum(commands.v_law, commands.v - 3.0 * 0.1)
+    np.testing.assert_allclose(commands.v_cmd, bounded, atol=1e-9)
+    assert (commands.v_cmd > commands.v_law + 1e-6).any()  # the bound did act here
     assert run.summary()["collisions"] == 0
 
 
@@ -97,7 +101,9 @@ def test_user_controller_on_the_network(tmp_path, user_module):
     steps = run.table(AV_STEPS)
     driven = steps[steps.command >= 0]
     assert len(driven) > 100
-    assert driven.command.max() <= 30.0 + 1e-5  # the user's cruise cap (instant actuation)
+    # the user's cruise cap (instant actuation), braked toward at most at av.decel (3 m/s^2)
+    assert (driven.command <= np.maximum(30.0, driven.v - 3.0 * 0.1) + 1e-5).all()
+    assert (driven.command <= 30.0 + 1e-5).mean() > 0.9
 
 
 def test_bad_user_params_fail_at_load(user_module):

@@ -90,17 +90,6 @@ def register(sub: argparse._SubParsersAction) -> None:
     ab.add_argument("--out", type=Path, default=Path("runs/ablation"), help="output folder")
     ab.set_defaults(func=_platoon_ablation)
     _register_safety(kinds)
-    ss = kinds.add_parser(
-        "safety-stress",
-        help="a batch's collisions, AEB activations and hard brakings per AV-hour, per cell",
-        description="""Reads any `i24sim batch` folder (e.g. of scenarios/sweeps/safety_stress.toml)
-        and writes safety_stress.md and safety_stress.csv next to it (or into --out): per cell,
-        AV-hours, collisions, AEB activations and braking time, AV hard brakings (beyond
-        av.decel), each per AV-hour.""",
-    )
-    ss.add_argument("results", type=Path, help="batch folder")
-    ss.add_argument("--out", type=Path, help="output folder (default: the batch folder)")
-    ss.set_defaults(func=_safety_stress)
 
 
 def _register_safety(kinds: argparse._SubParsersAction) -> None:
@@ -122,6 +111,17 @@ def _register_safety(kinds: argparse._SubParsersAction) -> None:
     sa.add_argument("--no-human", action="store_true", help="leave out the human reference")
     sa.add_argument("--jobs", type=int, default=2, help="simulations at a time (default 2)")
     sa.set_defaults(func=_safety)
+    ss = kinds.add_parser(
+        "safety-stress",
+        help="a batch's collisions, AEB activations and hard brakings per AV-hour, per cell",
+        description="""Reads any `i24sim batch` folder (e.g. of scenarios/sweeps/safety_stress.toml)
+        and writes safety_stress.md and safety_stress.csv next to it (or into --out): per cell,
+        AV-hours, collisions, AEB activations and braking time, AV hard brakings (beyond
+        av.decel), each per AV-hour.""",
+    )
+    ss.add_argument("results", type=Path, help="batch folder")
+    ss.add_argument("--out", type=Path, help="output folder (default: the batch folder)")
+    ss.set_defaults(func=_safety_stress)
 
 
 def _safety(args: argparse.Namespace) -> int:

@@ -2,9 +2,10 @@
 
 ``i24sim study safety-stress BATCH`` (``scenarios/sweeps/safety_stress.toml``, or any batch):
 per cell (the swept keys that differ from their most common value, so the stressor reads
-plainly) and controller (its kind, with its ``params`` when any are set), summed over seeds: AV-hours, collisions, AEB activations and braking time, AV hard
-brakings (:mod:`i24sim.tools.analysis.braking`), each also per AV-hour, and SUMO's emergency
-brakings of all vehicles. Writes ``safety_stress.md`` and ``safety_stress.csv``.
+plainly) and controller (its kind, with its ``params`` when any are set), summed over seeds:
+AV-hours, collisions, AEB activations and braking time, AV hard brakings
+(:mod:`i24sim.tools.analysis.braking`), each also per AV-hour, and SUMO's emergency brakings
+of all vehicles. Writes ``safety_stress.md`` and ``safety_stress.csv``.
 """
 
 from __future__ import annotations

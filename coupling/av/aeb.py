@@ -118,8 +118,16 @@ class EmergencyBrake:
         if len(slots) and int(slots.max()) >= len(self._active):
             grow = max(int(slots.max()) + 1, 2 * len(self._active)) - len(self._active)
             self._active = np.concatenate([self._active, np.zeros(grow, dtype=bool)])
-        a_req = required_decel(s, v, v_l, a_l, self.margin)
         was = self._active[slots]
+        # a_req <= v^2 / (2 d) (stopping within d never reaches a leader that does not reverse):
+        # only AVs that could need more than decel, or are braking already, are evaluated
+        d = s - self.margin
+        with np.errstate(invalid="ignore"):
+            maybe = was | (v * v > 2.0 * self.decel * d)
+        a_req = np.zeros(len(v))
+        if maybe.any():
+            k = np.flatnonzero(maybe)
+            a_req[k] = required_decel(s[k], v[k], v_l[k], a_l[k], self.margin)
         conflict = np.isfinite(s) & (v > v_l) & (a_req > 0.0)
         active = (a_req > self.decel) | (was & conflict)
         self._active[slots] = active

@@ -161,7 +161,7 @@ class _Run:
             self.pings = Pings(knobs, ping_rng)
         self.sensor = LeaderSensor.from_scenario(scenario.av, dt, scenario.seed)
         self.actuator = Actuator.from_scenario(scenario.av, dt)
-        self.aeb = EmergencyBrake.from_scenario(scenario.av, dt)
+        self.aeb = EmergencyBrake.from_scenario(scenario.av, dt) if self.every else None
         self.trace = AVTrace()
         self.collisions = CollisionRecorder(api, dt)
         self.commands: list[pd.DataFrame] = []

@@ -95,3 +95,21 @@ def test_off_builds_nothing():
     assert EmergencyBrake.from_scenario(AV(aeb="off"), DT) is None
     aeb = EmergencyBrake.from_scenario(AV(), DT)
     assert (aeb.decel, aeb.emergency_decel, aeb.margin) == (3.0, 9.0, 2.0)
+
+
+def test_the_screen_never_skips_an_av_that_needs_the_aeb():
+    """Only AVs with v^2 > 2 decel d are evaluated: the same braking as evaluating all."""
+    rng = np.random.default_rng(7)
+    n = 2000
+    v = rng.uniform(0, 35, n)
+    s, v_l, a_l = rng.uniform(0, 120, n), rng.uniform(0, 35, n), -rng.uniform(0, 8, n)
+    s[::9] = np.inf
+    aeb = EmergencyBrake(decel=3.0, emergency_decel=9.0, margin=2.0, dt=DT)
+    ids = [f"a{i}" for i in range(n)]
+    out = aeb.apply(0.0, _state(v, slots=range(n), ids=ids), (s, v_l, a_l, [""] * n), v.copy())
+    a_req = required_decel(s, v, v_l, a_l, 2.0)
+    active = a_req > 3.0
+    assert active.any() and (~active).any()
+    brake = np.minimum(9.0, np.maximum(3.0, a_req))
+    expect = np.where(active, np.minimum(v, np.maximum(v - brake * DT, 0.0)), v)
+    np.testing.assert_array_equal(out, expect)

@@ -225,8 +225,8 @@ class AV:
     safety_braking: str = param(
         "decel",
         choices=("decel", "emergency"),
-        doc="braking bound of commands: av.decel for all (SUMO's bound), or av.emergency_decel"
-        " where eq. (4) asks for more, av.decel for comfort",
+        doc="braking bound of the controller's commands, eq. (4) included: av.decel (decel), or"
+        " av.emergency_decel where eq. (4) asks for more (emergency; comfort at av.decel)",
     )
     aeb: str = param(
         "on",

@@ -10,8 +10,10 @@ surrogate-safety literature): with the leader braking at its sensed deceleration
 the least constant deceleration of the AV that keeps at least ``av.aeb_margin_m`` between them
 (:func:`required_decel`; kinematic stopping distances of both vehicles).
 
-Per AV and step, from the *sensed* gap, leader speed and leader acceleration (the sensing model's
-noise, delay and ``a_l`` estimate apply, as they would to a real AEB's radar):
+Per AV and step that the loop drives (not SUMO's own model: AVs off the mainline or on a lane
+that does not lead on, which SUMO's car following keeps safe), from the *sensed* gap, leader
+speed and leader acceleration (the sensing model's noise, delay and ``a_l`` estimate apply, as
+they would to a real AEB's radar):
 
 * **engage** when the required deceleration exceeds ``av.decel`` (what the ACC may use);
 * while engaged, brake at ``min(av.emergency_decel, max(av.decel, a_req))``: at least the
@@ -104,7 +106,14 @@ class EmergencyBrake:
             return None
         return cls(av.decel, av.emergency_decel, av.aeb_margin_m, dt)
 
-    def apply(self, t: float, state, sensed: tuple, v_cmd: np.ndarray) -> np.ndarray:
+    def apply(
+        self,
+        t: float,
+        state,
+        sensed: tuple,
+        v_cmd: np.ndarray,
+        sumo_driven: np.ndarray | None = None,
+    ) -> np.ndarray:
         """The speeds [m/s] to send: ``v_cmd``, lowered where the AEB brakes.
 
         Args:
@@ -112,6 +121,8 @@ class EmergencyBrake:
             state: the fleet's observed state (``ids``, ``slots``, ``v``).
             sensed: ``(s, v_l, a_l, leaders)`` as the AVs' sensors measured them.
             v_cmd: the actuated ACC commands [m/s].
+            sumo_driven: per AV, whether SUMO's own model drives it this step (off the mainline,
+                or on a lane that does not lead on: command -1); the AEB leaves those alone.
         """
         s, v_l, a_l, leaders = sensed
         slots, v = state.slots, state.v
@@ -130,6 +141,8 @@ class EmergencyBrake:
             a_req[k] = required_decel(s[k], v[k], v_l[k], a_l[k], self.margin)
         conflict = np.isfinite(s) & (v > v_l) & (a_req > 0.0)
         active = (a_req > self.decel) | (was & conflict)
+        if sumo_driven is not None:
+            active &= ~sumo_driven
         self._active[slots] = active
         self.last_active = active
         if not active.any():

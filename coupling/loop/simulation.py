@@ -249,9 +249,10 @@ class _Run:
         diagnostics = getattr(controller, "diagnostics", dict)() if wanted else {}
         v_fs = diagnostics.get(SAFETY_SPEED) if needs_safety else None
         v_cmd = self.actuator.apply(state.slots, state.v, v_law, v_fs)
+        sumo_driven = np.isnan(state.x) | state.must_change
         if self.aeb is not None:
-            v_cmd = self.aeb.apply(obs.t, state, sensed, v_cmd)
-        v_cmd = np.where(np.isnan(state.x) | state.must_change, -1.0, v_cmd)
+            v_cmd = self.aeb.apply(obs.t, state, sensed, v_cmd, sumo_driven)
+        v_cmd = np.where(sumo_driven, -1.0, v_cmd)
         self.fleet.actuate(state.ids, v_cmd)
         self.trace.add(k - 1, state, v_cmd)
         aeb = self.aeb.last_active if self.aeb is not None else None

@@ -113,3 +113,12 @@ def test_the_screen_never_skips_an_av_that_needs_the_aeb():
     brake = np.minimum(9.0, np.maximum(3.0, a_req))
     expect = np.where(active, np.minimum(v, np.maximum(v - brake * DT, 0.0)), v)
     np.testing.assert_array_equal(out, expect)
+
+
+def test_avs_driven_by_sumo_are_left_alone():
+    aeb = EmergencyBrake(decel=3.0, emergency_decel=9.0, margin=2.0, dt=DT)
+    state = _state([20.0, 20.0], slots=(0, 1), ids=("ramp", "main"))
+    sensed = _sensed([40.0, 40.0], [0.0, 0.0])
+    out = aeb.apply(0.0, state, sensed, np.array([19.7, 19.7]), np.array([True, False]))
+    assert out[0] == 19.7 and out[1] < 19.7
+    assert aeb.table().av.tolist() == ["main"] and aeb.last_active.tolist() == [False, True]

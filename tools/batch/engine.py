@@ -77,10 +77,15 @@ SUMMARY_KEYS = (
 
 
 def baseline_of(scenario: Scenario) -> Scenario:
-    """The human baseline of a scenario: no AVs, default AV/controller/TSE/planner settings."""
+    """The human baseline of a scenario: no AVs, default AV/controller/TSE/planner settings.
+
+    Without AVs there is no AEB either: ``av.aeb = "off"`` keeps the baselines' hashes (and so
+    their runs) from before the AEB existed.
+    """
     return dataclasses.replace(
-        scenario, av=AV(penetration=0.0), controller=Control(), tse=TSE(), planner=Planner()
-    )
+        scenario, av=AV(penetration=0.0, aeb="off"), controller=Control(), tse=TSE(),
+        planner=Planner(),
+    )  # fmt: skip
 
 
 def score_in_place(folder: Path) -> None:

@@ -19,11 +19,14 @@ def test_hard_brakings_count_events_not_steps():
     t = np.arange(8) * dt
     v = np.array([20.0, 19.5, 19.0, 18.5, 18.3, 18.1, 17.6, 17.6])  # 5 m/s^2 x3, 2 x2, 5 x1
     ids = np.array(["a"] * 8)
-    assert hard_brakings(t, ids, v, 3.0, dt) == 2
+    assert hard_brakings(t, ids, v, 3.0, dt) == (2, 0)
+    sumo = np.zeros(8, bool)
+    sumo[5] = True  # the second event begins on a step SUMO drove
+    assert hard_brakings(t, ids, v, 3.0, dt, sumo) == (2, 1)
     # the same speeds spread over two AVs: no braking across the boundary between them
     assert hard_brakings(np.r_[t[:4], t[:4]], np.array(["a"] * 4 + ["b"] * 4),
-                         np.r_[v[:4], [10.0, 9.8, 9.6, 9.4]], 3.0, dt) == 1  # fmt: skip
-    assert hard_brakings(t, ids, v, 5.0, dt) == 0  # exactly at the bound is not harder
+                         np.r_[v[:4], [10.0, 9.8, 9.6, 9.4]], 3.0, dt) == (1, 0)  # fmt: skip
+    assert hard_brakings(t, ids, v, 5.0, dt) == (0, 0)  # exactly at the bound is not harder
 
 
 @pytest.mark.sumo

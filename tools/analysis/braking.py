@@ -4,7 +4,9 @@ From a finished run folder: ``summary.json`` (SUMO's collisions and emergency br
 AEB's activations and braking time) and ``av_steps.parquet`` (every AV's speed at every step),
 which gives the AV-hours driven and the AVs' **hard brakings**: maximal runs of consecutive
 steps in which an AV slowed faster than its comfort bound ``av.decel`` (by more than
-:data:`HARD_BRAKING_TOLERANCE`), one event per run of steps. ``i24sim study safety-stress``
+:data:`HARD_BRAKING_TOLERANCE`), one event per run of steps; those that began on a step SUMO's
+own model drove the AV (command -1: on a ramp, or on a lane that does not lead on) are also
+counted apart. ``i24sim study safety-stress``
 tabulates them for a batch (:mod:`i24sim.tools.report.safety_stress`).
 """
 
@@ -32,6 +34,7 @@ class BrakingCounts:
         aeb_activations: times an AV's AEB engaged.
         aeb_time_s: AV time braked by the AEB [s].
         hard_brakings: AV braking events harder than ``av.decel``.
+        hard_brakings_sumo: those of them that began while SUMO's model drove the AV.
         emergency_braking: SUMO's count of brakings beyond a vehicle type's ``decel`` (all
             vehicles, humans included).
     """
@@ -41,6 +44,7 @@ class BrakingCounts:
     aeb_activations: int
     aeb_time_s: float
     hard_brakings: int
+    hard_brakings_sumo: int
     emergency_braking: int
 
     def per_av_hour(self, count: float) -> float:
@@ -54,8 +58,17 @@ class BrakingCounts:
         return {**asdict(self), **rates}
 
 
-def hard_brakings(time: np.ndarray, ids: np.ndarray, v: np.ndarray, decel: float, dt: float) -> int:
+def hard_brakings(
+    time: np.ndarray,
+    ids: np.ndarray,
+    v: np.ndarray,
+    decel: float,
+    dt: float,
+    sumo_driven: np.ndarray | None = None,
+) -> tuple[int, int]:
     """Braking events harder than ``decel`` [m/s^2] in per-step AV speeds (see the module doc).
+
+    Returns ``(events, of them begun on a SUMO-driven step)``.
 
     Args:
         time: observed time of each row [s].
@@ -63,13 +76,15 @@ def hard_brakings(time: np.ndarray, ids: np.ndarray, v: np.ndarray, decel: float
         v: speed [m/s].
         decel: the comfort bound [m/s^2].
         dt: step [s].
+        sumo_driven: per row, whether SUMO's model drove the AV that step (None: never).
     """
     order = np.lexsort((time, ids))
     time, ids, v = time[order], ids[order], v[order]
     same = (ids[1:] == ids[:-1]) & np.isclose(time[1:] - time[:-1], dt)
     hard = same & ((v[:-1] - v[1:]) / dt > decel + HARD_BRAKING_TOLERANCE)
-    onsets = hard & ~np.concatenate([[False], hard[:-1] & same[:-1]])
-    return int(onsets.sum())
+    onsets = hard & ~np.concatenate([[False], hard[:-1]])
+    by_sumo = 0 if sumo_driven is None else int((onsets & sumo_driven[order][:-1]).sum())
+    return int(onsets.sum()), by_sumo
 
 
 def braking_counts(folder: Path | RunFolder) -> BrakingCounts:
@@ -78,18 +93,21 @@ def braking_counts(folder: Path | RunFolder) -> BrakingCounts:
     summary = run.summary()
     scenario = scenario_of(run)
     dt = scenario.simulation.step_s
-    hours, hard = 0.0, 0
+    hours, hard, by_sumo = 0.0, 0, 0
     if run.has(AV_STEPS):
         steps = run.table(AV_STEPS)
         hours = len(steps) * dt / 3600.0
         ids = steps["id"].astype(str).to_numpy()
-        hard = hard_brakings(steps["time"].to_numpy(float), ids, steps["v"].to_numpy(float),
-                             scenario.av.decel, dt)  # fmt: skip
+        hard, by_sumo = hard_brakings(
+            steps["time"].to_numpy(float), ids, steps["v"].to_numpy(float), scenario.av.decel,
+            dt, steps["command"].to_numpy(float) < 0.0,
+        )  # fmt: skip
     return BrakingCounts(
         av_hours=hours,
         collisions=int(summary.get("collisions", 0)),
         aeb_activations=int(summary.get("aeb_activations", 0)),
         aeb_time_s=float(summary.get("aeb_time_s", 0.0)),
         hard_brakings=hard,
+        hard_brakings_sumo=by_sumo,
         emergency_braking=int(summary.get("emergency_braking", 0)),
     )

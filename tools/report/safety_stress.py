@@ -22,7 +22,7 @@ from i24sim.tools.report.common import number
 STRESS_MD = "safety_stress.md"
 STRESS_CSV = "safety_stress.csv"
 _SUMMED = ("av_hours", "collisions", "aeb_activations", "aeb_time_s", "hard_brakings",
-           "emergency_braking")  # fmt: skip
+           "hard_brakings_sumo", "emergency_braking")  # fmt: skip
 
 
 def _labels(table: pd.DataFrame, cols: list[str]) -> pd.Series:
@@ -60,15 +60,16 @@ def stress_lines(table: pd.DataFrame) -> list[str]:
     """The Markdown table of :func:`stress_table`."""
     lines = [
         "| cell | controller | seeds | AV-hours | collisions | AEB activations (per AV-h) "
-        "| AEB braking [s] | AV hard brakings (per AV-h) | SUMO emergency brakings |",
-        "|---|---|---:|---:|---:|---:|---:|---:|---:|",
+        "| AEB braking [s] | AV hard brakings (per AV-h) | of them SUMO-driven "
+        "| SUMO emergency brakings |",
+        "|---|---|---:|---:|---:|---:|---:|---:|---:|---:|",
     ]
     for r in table.itertuples(index=False):
         lines.append(
             f"| {r.cell} | {r.controller} | {r.seeds} | {number(r.av_hours, 1)} "
             f"| {r.collisions} | {r.aeb_activations} ({number(r.aeb_activations_per_av_h)}) "
             f"| {number(r.aeb_time_s, 1)} | {r.hard_brakings} ({number(r.hard_brakings_per_av_h)}) "
-            f"| {r.emergency_braking} |"
+            f"| {r.hard_brakings_sumo} | {r.emergency_braking} |"
         )
     return lines
 

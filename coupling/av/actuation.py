@@ -27,6 +27,7 @@ import math
 
 import numpy as np
 
+from i24sim.coupling.av.slots import SlotArrays
 from i24sim.coupling.sumo.vehicle_types import brakes_itself
 from i24sim.scenarios.schema import AV
 
@@ -62,8 +63,8 @@ class Actuator:
         self.dt = dt
         self.alpha = 1.0 - math.exp(-dt / lag_s)
         self.jerk_limit = jerk_limit
-        self._v_prev = np.full(64, np.nan)  # [m/s] speed one step earlier, per AV slot
-        self._step_prev = np.full(64, -2, dtype=np.int64)  # step of that speed
+        # per AV slot: the speed one step earlier [m/s] and the step of that speed
+        self._memory = SlotArrays({"v_prev": ((), float, np.nan), "step_prev": ((), np.int64, -2)})
         self._step = 0
 
     @classmethod
@@ -96,18 +97,16 @@ class Actuator:
         self._step += 1
         track = v_c if self.mode == "instant" else v + self.alpha * (v_c - v)
         if self.jerk_limit and len(slots):
-            if int(slots.max()) >= len(self._v_prev):
-                grow = max(int(slots.max()) + 1, 2 * len(self._v_prev)) - len(self._v_prev)
-                self._v_prev = np.concatenate([self._v_prev, np.full(grow, np.nan)])
-                self._step_prev = np.concatenate([self._step_prev, np.full(grow, -2)])
-            fresh = self._step_prev[slots] == self._step - 1
-            a_prev = np.where(fresh, (v - self._v_prev[slots]) / self.dt, np.nan)
+            self._memory.fit(slots)
+            v_prev, step_prev = self._memory.arrays["v_prev"], self._memory.arrays["step_prev"]
+            fresh = step_prev[slots] == self._step - 1
+            a_prev = np.where(fresh, (v - v_prev[slots]) / self.dt, np.nan)
             a = (track - v) / self.dt
             band = self.jerk_limit * self.dt
             limited = np.clip(a, a_prev - band, a_prev + band)
             track = np.where(fresh, v + limited * self.dt, track)
-            self._v_prev[slots] = v
-            self._step_prev[slots] = self._step
+            v_prev[slots] = v
+            step_prev[slots] = self._step
         safe = np.inf if v_fs is None else np.maximum(v_fs, 0.0)
         if self.braking is None:
             return np.maximum(np.minimum(track, safe), 0.0)

@@ -32,6 +32,7 @@ from __future__ import annotations
 import numpy as np
 import pandas as pd
 
+from i24sim.coupling.av.slots import SlotArrays
 from i24sim.scenarios.schema import AV
 
 #: Columns of the activation record: time [s] (observed state), the AV and its leader, the sensed
@@ -93,7 +94,7 @@ class EmergencyBrake:
         self.emergency_decel = emergency_decel
         self.margin = margin
         self.dt = dt
-        self._active = np.zeros(64, dtype=bool)  # per permanent AV slot
+        self._slots = SlotArrays({"active": ((), bool, False)})  # engaged, per AV slot
         self.events: list[tuple] = []
         self.active_steps = 0  # AV-steps braked by the AEB
         self.peak_decel = 0.0  # [m/s^2] largest deceleration the AEB asked for
@@ -126,10 +127,9 @@ class EmergencyBrake:
         """
         s, v_l, a_l, leaders = sensed
         slots, v = state.slots, state.v
-        if len(slots) and int(slots.max()) >= len(self._active):
-            grow = max(int(slots.max()) + 1, 2 * len(self._active)) - len(self._active)
-            self._active = np.concatenate([self._active, np.zeros(grow, dtype=bool)])
-        was = self._active[slots]
+        self._slots.fit(slots)
+        engaged = self._slots.arrays["active"]
+        was = engaged[slots]
         # a_req <= v^2 / (2 d) (stopping within d never reaches a leader that does not reverse):
         # only AVs that could need more than decel, or are braking already, are evaluated
         d = s - self.margin
@@ -143,7 +143,7 @@ class EmergencyBrake:
         active = (a_req > self.decel) | (was & conflict)
         if sumo_driven is not None:
             active &= ~sumo_driven
-        self._active[slots] = active
+        engaged[slots] = active
         self.last_active = active
         if not active.any():
             return v_cmd

@@ -30,32 +30,11 @@ import numpy as np
 
 from i24sim.controller import slope_weights
 from i24sim.coupling.av.fleet import FleetState
+from i24sim.coupling.av.slots import SlotArrays
 from i24sim.scenarios.schema import AV
 
 #: Offset of the radar-noise random stream from the scenario seed.
 SENSING_SEED_OFFSET = 104729
-
-
-class _SlotArrays:
-    """Per-AV arrays indexed by the fleet's permanent AV slot, grown on demand."""
-
-    def __init__(self, shapes: dict[str, tuple[tuple[int, ...], object, object]]) -> None:
-        self._spec = shapes
-        self.capacity = 0
-        self.arrays: dict[str, np.ndarray] = {}
-        self.grow(64)
-
-    def grow(self, need: int) -> None:
-        """Make room for slots ``0 .. need - 1``."""
-        if need <= self.capacity:
-            return
-        cap = max(need, 2 * self.capacity)
-        for name, (tail, dtype, fill) in self._spec.items():
-            new = np.full((cap, *tail), fill, dtype=dtype)
-            if self.capacity:
-                new[: self.capacity] = self.arrays[name]
-            self.arrays[name] = new
-        self.capacity = cap
 
 
 class LeaderSensor:
@@ -96,7 +75,7 @@ class LeaderSensor:
         self._step = -1
         depth = self.delay + 1
         size = self.window + 1
-        self._slots = _SlotArrays(
+        self._slots = SlotArrays(
             {
                 "seen": ((), np.int64, 0),  # measurements since the AV appeared
                 "s": ((depth,), float, np.inf),

@@ -28,3 +28,12 @@ def shared_trajectories() -> Path:
     if not path.is_dir() or not any(path.glob("*.csv")):
         pytest.skip("../shared/data/i24_trajectories is not available")
     return path
+
+
+@pytest.fixture(scope="session")
+def shared_motion_waves() -> Path:
+    """The real I-24 MOTION wave events of ../shared/reference (skips when absent)."""
+    path = SHARED / "reference" / "i24_motion_waves"
+    if not path.is_dir():
+        pytest.skip("../shared/reference/i24_motion_waves is not available")
+    return path

@@ -47,7 +47,8 @@ def test_every_anchor_has_a_source_and_a_sane_band():
     # the bands
     bands = {a.key: a.band for a in ANCHORS}
     assert bands["wave_speed_kmh"] == (14.0, 24.0)
-    assert bands["time_between_fronts_s"] == (45.0, 190.0)
+    assert bands["front_interval_s"] == (64.5, 107.5)  # I-24 MOTION median 86 s +- 25 %
+    assert bands["below_15mph_s"] == (22.5, 37.5)  # 30 s +- 25 %
     assert bands["slow_waves_per_4mi"] == (2.0, 7.0)
     assert bands["travel_time_congested_min"] == (10.0, 27.0)
     assert bands["discharge_vphpl"] == (1500.0, 1730.0)

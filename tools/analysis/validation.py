@@ -40,6 +40,7 @@ from .drives import (
     DriveComparison,
     compare_drives,
     drive_stats,
+    ks_distance,
     load_real_drives,
     probe_drives,
 )
@@ -47,11 +48,23 @@ from .results import json_number
 from .runs import ReportError, scenario_of
 from .stats import cell_columns, mean_ci
 from .traffic import BREAKDOWN_SPEED_MS, WINDOW_S, TrafficMetrics, traffic_frame, traffic_metrics
+from .wave_events import (
+    FRONT_MS,
+    MOTION_SUMMARY,
+    MPH,
+    TAIL_HYSTERESIS_MPH,
+    WaveStatistics,
+    load_motion_waves,
+    wave_events,
+    wave_statistics,
+)
 from .waves import fcd_wave_metrics
 
 #: Where the real westbound drives are looked for when no folder is given: ``$I24SIM_SHARED``
 #: or ``../shared`` next to the repository (a development checkout; users pass ``--real``).
 REAL_DRIVES_SUBDIR = Path("data") / "i24_westbound"
+#: Where the real I-24 MOTION wave events are looked for (same root as the drives).
+MOTION_WAVES_SUBDIR = Path("reference") / "i24_motion_waves"
 #: Simulated probe drives per run, as many as there are real drives (50).
 PROBES = 50
 #: Congestion levels of the scenarios (``demand.level``) that are congested AM peaks.
@@ -84,13 +97,22 @@ class Anchor:
     digits: int = 1
 
 
+def _within(value: float, share: float = 0.25) -> tuple[float, float]:
+    """The band ``value`` +- ``share`` (the issue's +-25 % around a real median)."""
+    return (round(value * (1 - share), 1), round(value * (1 + share), 1))
+
+
 #: The corridor's facts (I-24 westbound, AM peak). Bands are the issue's accepted ranges around
 #: the published values; see docs/validation.md for each source and definition.
 ANCHORS: tuple[Anchor, ...] = (
     Anchor("wave_speed_kmh", "wave (front) speed, upstream", "km/h", (14.0, 24.0), CONGESTED,
            "I-24 MOTION: 18-21 km/h (Ji et al. 2024); textbook ~15 km/h"),
-    Anchor("time_between_fronts_s", "median time between wave fronts, per vehicle", "s",
-           (45.0, 190.0), CONGESTED, "I-24 MOTION trajectories: 80-95 s"),
+    Anchor("front_interval_s", "median time between 15-mph fronts, per vehicle (MM 58.75-62.6)",
+           "s", _within(MOTION_SUMMARY["between_fronts_s"]["median"]), CONGESTED,
+           "I-24 MOTION 2022-11-22, lanes 1-4: 86 s (IQR 45-151) (Ji et al. 2024)"),
+    Anchor("below_15mph_s", "median time below 15 mph per encounter (MM 58.75-62.6)", "s",
+           _within(MOTION_SUMMARY["below_s"]["median"]), CONGESTED,
+           "I-24 MOTION 2022-11-22, lanes 1-4: 30 s (IQR 14-61) (Ji et al. 2024)"),
     Anchor("slow_waves_per_4mi", "sub-15-mph waves per vehicle per 4 mi (vehicles in the queue)",
            "1", (2.0, 7.0), CONGESTED, "I-24 MOTION trajectories: about 4"),
     Anchor("slow_minimum_kmh", "speed minima in waves (median)", "km/h", (0.0, 10.0),
@@ -156,6 +178,8 @@ class Validation:
     traffic: TrafficMetrics
     comparison: DriveComparison | None = None
     probes: list[Drive] = field(default_factory=list)
+    waves: dict[float, WaveStatistics] = field(default_factory=dict)  # by tail threshold [mph]
+    waves_real: WaveStatistics | None = None
 
     @property
     def failed(self) -> list[Row]:
@@ -177,21 +201,38 @@ class Validation:
             "passed": sum(r.verdict == "pass" for r in self.rows),
             "failed": len(self.failed),
             "drives": self.comparison.to_dict() if self.comparison is not None else None,
+            "waves": {f"tail_{mph:g}mph": w.summary() for mph, w in self.waves.items()},
+            "waves_real": self.waves_real.summary() if self.waves_real is not None else None,
         }
+
+
+def shared_folder(subdir: Path) -> Path | None:
+    """``subdir`` of ``$I24SIM_SHARED`` or of ``../shared`` next to the repository, if present."""
+    shared = os.environ.get("I24SIM_SHARED")
+    root = Path(shared) if shared else Path(__file__).resolve().parents[2].parent / "shared"
+    folder = root / subdir
+    return folder if folder.is_dir() else None
 
 
 def default_real_drives() -> Path | None:
     """The shared real westbound drives of a development checkout, if present."""
-    shared = os.environ.get("I24SIM_SHARED")
-    root = Path(shared) if shared else Path(__file__).resolve().parents[2].parent / "shared"
-    folder = root / REAL_DRIVES_SUBDIR
-    return folder if folder.is_dir() else None
+    return shared_folder(REAL_DRIVES_SUBDIR)
 
 
 @functools.lru_cache(maxsize=2)
 def cached_real_drives(folder: Path) -> list[Drive]:
     """:func:`load_real_drives`, read once per process (a batch worker validates many runs)."""
     return load_real_drives(folder)
+
+
+@functools.lru_cache(maxsize=2)
+def motion_wave_statistics(folder: Path | None = None) -> WaveStatistics | None:
+    """The real I-24 MOTION events' :func:`wave_statistics` (read once per process).
+
+    ``folder``: the events' folder (default the shared one; ``None`` when there is none).
+    """
+    folder = folder or shared_folder(MOTION_WAVES_SUBDIR)
+    return wave_statistics(load_motion_waves(folder)) if folder is not None else None
 
 
 def verdict(anchor: Anchor, value: float, level: str) -> str:
@@ -237,15 +278,44 @@ def measure(
     }
 
 
+def _wave_values(
+    waves: dict[float, WaveStatistics],
+    motion: WaveStatistics | None,
+    real_values: dict[str, float],
+    notes: dict[str, str],
+) -> dict[str, float]:
+    """The per-vehicle wave rows' values (tails at 15 mph), the real medians and the notes.
+
+    Each row's note has the quartiles, the median with a hysteresis (tails at 20 mph) and,
+    with the real events, the KS distance of the two distributions.
+    """
+    plain = waves[0.0]
+    for key, what in (("front_interval_s", "between_fronts_s"), ("below_15mph_s", "below_s")):
+        real_values[key] = MOTION_SUMMARY[what]["median"]
+        sample = getattr(plain, what)
+        if not sample.size:
+            notes[key] = "no fronts"
+            continue
+        q25, q75 = np.quantile(sample, (0.25, 0.75))
+        parts = [f"IQR {q25:.0f}-{q75:.0f}"]
+        parts += [f"tails at {15 + mph:g} mph: {np.median(getattr(w, what)):.0f}"
+                  for mph, w in waves.items() if mph and getattr(w, what).size]  # fmt: skip
+        if motion is not None and getattr(motion, what).size:
+            parts.append(f"KS {ks_distance(sample, getattr(motion, what)):.2f}")
+        notes[key] = "; ".join(parts)
+    return {
+        "front_interval_s": plain.median_between_fronts_s,
+        "below_15mph_s": plain.median_below_s,
+    }
+
+
 def _probe_values(probes: list[Drive]) -> dict[str, float]:
     """Per-vehicle anchors over the probes that met the queue (a speed below 15 mph)."""
     stats = [drive_stats(d) for d in probes]
     queued = [s for s in stats if s.slow_waves > 0]
-    gaps = [g for s in queued for g in s.time_between_fronts_s]
     minima = [m for s in queued for m in s.minima_ms]
     peaks = [p for s in queued for p in s.peaks_ms]
     return {
-        "time_between_fronts_s": float(np.median(gaps)) if gaps else math.nan,
         "slow_waves_per_4mi": float(np.mean([s.slow_waves_per_4mi for s in queued]))
         if queued
         else math.nan,
@@ -263,6 +333,7 @@ def validate_run(
     probes: int = PROBES,
     av_ids: list[str] | None = None,
     frame: pd.DataFrame | None = None,
+    motion: WaveStatistics | None = None,
 ) -> Validation:
     """The validation table of one run folder (a human-driven baseline, usually).
 
@@ -275,6 +346,7 @@ def validate_run(
         av_ids: the AVs of the neighbour metric (default: the run's own; for a human-driven
             run, pass the mixed-autonomy run's, so the same vehicles are measured).
         frame: the run's :func:`traffic_frame`, when the caller has read it already.
+        motion: the real I-24 MOTION events' statistics (``None``: no KS distances).
     """
     run = RunFolder(folder)
     frame = traffic_frame(run.path) if frame is None else frame
@@ -291,6 +363,10 @@ def validate_run(
     comparison = compare_drives(sims, real) if real and sims else None
     real_values: dict[str, float] = {}
     notes: dict[str, str] = {}
+    waves = {mph: wave_statistics(wave_events(frame, warmup_s=warmup_s,
+                                              tail_ms=FRONT_MS + mph * MPH))
+             for mph in TAIL_HYSTERESIS_MPH}  # fmt: skip
+    values.update(_wave_values(waves, motion, real_values, notes))
     if comparison is not None:
         s, r = comparison.sim, comparison.real
         values["probe_travel_time_min"] = _nan(s.get("median_travel_time_s")) / 60.0
@@ -301,9 +377,7 @@ def validate_run(
         real_values["ks_accel"] = comparison.ks_accel_real_halves
         values["spectral_peak_s"] = _nan(s.get("spectral_peak_s_median"))
         real_values["spectral_peak_s"] = _nan(r.get("spectral_peak_s_median"))
-        for key, what in (("time_between_fronts_s", "median_time_between_fronts_s"),
-                          ("slow_waves_per_4mi", "slow_waves_per_4mi")):  # fmt: skip
-            real_values[key] = _nan(r.get(what))
+        real_values["slow_waves_per_4mi"] = _nan(r.get("slow_waves_per_4mi"))
     notes["slow_waves_per_4mi"] = f"{int(values['queued_probes'])} of {len(sims)} probes queued"
     rows = []
     for anchor in ANCHORS:
@@ -317,7 +391,7 @@ def validate_run(
                 notes.get(anchor.key, ""),
             )  # fmt: skip
         )
-    return Validation(level, rows, traffic, comparison, sims)
+    return Validation(level, rows, traffic, comparison, sims, waves, motion)
 
 
 @dataclass(frozen=True)
@@ -373,7 +447,9 @@ def validate_folder(
     """Validate the runs of a pair folder (or one run folder) (:func:`validate_run` each).
 
     The human-driven run's neighbour metric measures the mixed-autonomy run's AVs (the same
-    vehicles). ``real_dir``: the real drives' folder (default :func:`default_real_drives`);
+    vehicles); the wave rows' KS distances use the shared I-24 MOTION events when present
+    (:func:`motion_wave_statistics`). ``real_dir``: the real drives' folder (default
+    :func:`default_real_drives`);
     ``frames``: the runs' :func:`~.traffic.traffic_frame` by kind, when the caller has read them.
 
     Raises:
@@ -390,7 +466,9 @@ def validate_folder(
         vehicles = RunFolder(folders["controlled"]).table(VEHICLES, ["id", "av"])
         av_ids = vehicles.loc[vehicles["av"], "id"].tolist()
     frames = frames or {}
-    results = {k: validate_run(p, warmup, level, real, av_ids=av_ids, frame=frames.get(k))
+    motion = motion_wave_statistics()
+    results = {k: validate_run(p, warmup, level, real, av_ids=av_ids, frame=frames.get(k),
+                               motion=motion)
                for k, p in folders.items()}  # fmt: skip
     return FolderValidation(scenario, results, real)
 

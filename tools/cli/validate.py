@@ -16,7 +16,8 @@ def register(sub: argparse._SubParsersAction) -> None:
         description="""Prints the validation table of a paired run folder (both runs) or of
         one batch run folder: each fact of I-24 westbound in the AM peak with its accepted
         band, the simulated value, pass/FAIL, and its source (docs/validation.md); writes
-        validation.json and figures/drives.png into the folder. Exit status 0 even when a
+        validation.json, figures/drives.png and figures/wave_encounters.png into the
+        folder. Exit status 0 even when a
         row fails (--strict: 1).""",
     )
     p.add_argument("run_dir", type=Path, help="folder written by `i24sim run` (or a batch run)")
@@ -29,11 +30,17 @@ def register(sub: argparse._SubParsersAction) -> None:
 
 def _validate(args: argparse.Namespace) -> int:
     from i24sim.tools.report.common import FIGURES_DIR
-    from i24sim.tools.report.validation_report import DRIVES_PNG, VALIDATION_JSON, validate_pair
+    from i24sim.tools.report.validation_report import (
+        DRIVES_PNG,
+        VALIDATION_JSON,
+        WAVES_PNG,
+        validate_pair,
+    )
 
     results, lines = validate_pair(args.run_dir, args.real)
     print("\n".join(lines))
     failed = sum(len(v.failed) for v in results.values())
-    wrote = [args.run_dir / VALIDATION_JSON, args.run_dir / FIGURES_DIR / DRIVES_PNG]
+    figures = args.run_dir / FIGURES_DIR
+    wrote = [args.run_dir / VALIDATION_JSON, figures / DRIVES_PNG, figures / WAVES_PNG]
     print(f"\n{failed} row(s) out of band; wrote " + ", ".join(str(p) for p in wrote if p.exists()))
     return 1 if args.strict and failed else 0

@@ -48,9 +48,11 @@ from .common import FIGURES_DIR, LABELS, SPEED_RANGE, number, pct_text, signed
 from .traffic_table import TRAFFIC_CAPTION, TRAFFIC_PNG, plot_traffic, traffic_lines
 from .validation_report import (
     DRIVES_PNG,
+    WAVES_PNG,
     validation_lines,
     write_drives_figure,
     write_validation_json,
+    write_waves_figure,
 )
 
 #: At most this many AV trajectories are drawn on a time-space diagram.
@@ -71,6 +73,8 @@ FIGURES = {
     TRAFFIC_PNG: TRAFFIC_CAPTION,
     DRIVES_PNG: "Probe drives of the human-driven run vs the real westbound drives: speed"
     " traces over distance, speed and acceleration distributions (validation).",
+    WAVES_PNG: "15-mph wave encounters of every vehicle in MM 58.75-62.6, both runs vs the"
+    " I-24 MOTION events: time between successive fronts, time below 15 mph (validation).",
 }
 _fmt = functools.partial(number, grouping=True)  # the report groups thousands: 3,821.91
 
@@ -436,8 +440,9 @@ def write_figures(scores: PairScores, figures: Path) -> list[Path]:
         plot_mpg_by_order(runs, figures),
         plot_traffic({kind: runs[kind].traffic for kind in RUN_KINDS}, figures),
     ]
-    drives = write_drives_figure(scores.validation, figures)
-    return paths if drives is None else [*paths, drives]
+    extra = (write_drives_figure(scores.validation, figures),
+             write_waves_figure(scores.validation, figures))  # fmt: skip
+    return [*paths, *(p for p in extra if p is not None)]
 
 
 def report_lines(

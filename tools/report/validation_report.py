@@ -1,8 +1,9 @@
 """The validation tables and the drives figure of a network run (``i24sim validate``).
 
 The values and verdicts are measured by :mod:`i24sim.tools.analysis.validation`; this module
-writes them as markdown, ``validation.json`` and ``figures/drives.png``
-(:func:`write_drives_figure`, called by whichever report shows it).
+writes them as markdown, ``validation.json``, ``figures/drives.png`` (:func:`write_drives_figure`)
+and ``figures/wave_encounters.png`` (:func:`write_waves_figure`), each called by whichever
+report shows it.
 
 Each row of the table is one published or measured fact of I-24 westbound in the AM peak (an
 :class:`Anchor`: the accepted band, the congestion levels it applies to, the source), the
@@ -40,6 +41,7 @@ from .common import FIGURES_DIR, number
 #: The validation's own files in a pair folder.
 VALIDATION_JSON = "validation.json"
 DRIVES_PNG = "drives.png"
+WAVES_PNG = "wave_encounters.png"
 
 
 def _band(anchor: Anchor) -> str:
@@ -55,7 +57,7 @@ def table_lines(results: dict[str, Validation]) -> list[str]:
     kinds = list(results)
     head = " | ".join(f"{k} | verdict" for k in kinds)
     lines = [
-        f"| fact | unit | band | {head} | real drives | source |",
+        f"| fact | unit | band | {head} | real | source |",
         "|---|---|---|" + "---:|:---:|" * len(kinds) + "---:|---|",
     ]
     first = results[kinds[0]]
@@ -83,9 +85,11 @@ def validation_lines(checked: FolderValidation) -> list[str]:
         "",
         f"Congestion level `{level}`. Each row: a fact of I-24 westbound in the AM peak, its"
         " accepted band, the simulated value and verdict (`info`: no band, or a band for another"
-        " level; `n/a`: not measurable here), the 50 real westbound drives' own value where the"
-        " row compares probe drives, and the source (docs/validation.md). Probe drives: human"
-        " through-vehicles on the real drives' stretch, entry times spread over the run.",
+        " level; `n/a`: not measurable here), the real value where the row has one (the 50 real"
+        " westbound drives' for the probe rows, the I-24 MOTION events' median for the 15-mph"
+        " rows) and the source (docs/validation.md). Probe drives: human through-vehicles on the"
+        " real drives' stretch, entry times spread over the run. The 15-mph rows: every vehicle"
+        " in the I-24 MOTION section MM 58.75-62.6 after the warm-up.",
         "",
         *table_lines(named),
     ]
@@ -117,6 +121,60 @@ def write_drives_figure(checked: FolderValidation, figures: Path) -> Path | None
     return plot_drives(base.probes, checked.real, path, title=title)
 
 
+def write_waves_figure(checked: FolderValidation, figures: Path) -> Path | None:
+    """``wave_encounters.png`` in ``figures``: the 15-mph statistics of each run vs I-24 MOTION.
+
+    None (and no file) when no run has a front.
+    """
+    path = Path(figures) / WAVES_PNG
+    path.unlink(missing_ok=True)
+    labels = {"baseline": "human-driven", "controlled": "mixed autonomy"}
+    sets = {labels.get(k, k): v.waves[0.0] for k, v in checked.results.items() if v.waves}
+    if not any(w.fronts for w in sets.values()):
+        return None
+    real = next((v.waves_real for v in checked.results.values() if v.waves_real), None)
+    if real is not None:
+        sets["I-24 MOTION (2022-11-22)"] = real
+    return plot_wave_cdfs(sets, path, title=f"{checked.scenario.name}: 15-mph wave encounters")
+
+
+def plot_wave_cdfs(sets: dict, out: Path, title: str = "") -> Path:
+    """CDFs of the time between fronts and of the time below 15 mph, one curve per set.
+
+    ``sets``: label -> :class:`~i24sim.tools.analysis.wave_events.WaveStatistics`. PNG
+    (110 dpi) written to ``out``, whose folder is created.
+    """
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    out = Path(out)
+    out.parent.mkdir(parents=True, exist_ok=True)
+    fig, axes = plt.subplots(1, 2, figsize=(11, 4))
+    panels = (("between_fronts_s", "time between successive fronts of a vehicle [s]"),
+              ("below_s", "time below 15 mph per encounter [s]"))  # fmt: skip
+    for ax, (what, xlabel) in zip(axes, panels, strict=True):
+        for label, stats in sets.items():
+            values = np.sort(getattr(stats, what))
+            if values.size:
+                cdf = np.arange(1, values.size + 1) / values.size
+                ax.step(values, cdf, where="post", label=f"{label} (median {np.median(values):.0f},"
+                        f" n = {values.size:,})")  # fmt: skip
+        ax.set_xlim(0, 300)
+        ax.set_xlabel(xlabel)
+        ax.set_ylabel("CDF")
+        ax.grid(alpha=0.3)
+        if ax.get_legend_handles_labels()[0]:
+            ax.legend(fontsize=8, loc="lower right")
+    if title:
+        fig.suptitle(title)
+    fig.tight_layout()
+    fig.savefig(out, dpi=110)
+    plt.close(fig)
+    return out
+
+
 def validate_pair(
     run_dir: Path,
     real_dir: Path | None = None,
@@ -125,12 +183,14 @@ def validate_pair(
 ) -> tuple[dict[str, Validation], list[str]]:
     """Validate the runs of a pair folder (or one run folder); the markdown section's lines.
 
-    :func:`~i24sim.tools.analysis.validation.validate_folder`, then writes ``validation.json``
-    and ``figures/drives.png`` (when real drives are available) into the folder (``i24sim
+    :func:`~i24sim.tools.analysis.validation.validate_folder`, then writes ``validation.json``,
+    ``figures/drives.png`` (when real drives are available) and ``figures/wave_encounters.png``
+    (when a run has a 15-mph front) into the folder (``i24sim
     validate``). ``real_dir``: the real drives' folder (default: the shared ones, if present).
     """
     checked = validate_folder(run_dir, real_dir, kinds=kinds)
     write_drives_figure(checked, Path(run_dir) / FIGURES_DIR)
+    write_waves_figure(checked, Path(run_dir) / FIGURES_DIR)
     write_validation_json(checked, run_dir)
     return dict(checked.results), validation_lines(checked)
 
@@ -142,7 +202,7 @@ def batch_table_lines(summary: pd.DataFrame, cell: dict, run: str = "human-drive
         sel = sel[sel[k] == v]
     by_key = sel.set_index("key")
     lines = [
-        "| fact | unit | band | mean ± 95 % | seeds in band | verdict | real drives | source |",
+        "| fact | unit | band | mean ± 95 % | seeds in band | verdict | real | source |",
         "|---|---|---|---:|---:|:---:|---:|---|",
     ]
     for a in ANCHORS:

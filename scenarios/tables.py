@@ -113,9 +113,18 @@ class Demand:
 
 @dataclass(frozen=True)
 class Boundary:
-    """The downstream boundary that imposes the AM queue (see docs/congestion.md)."""
+    """The downstream boundary: the AM queue imposed or produced (see docs/congestion.md).
 
-    kind: str = param("none", choices=("none", "speed_series"), doc="congestion mechanism")
+    ``speed_series``: a variable speed limit on the 1-km boundary edge replays a speed series
+    (the keys below); ``bottleneck``: the run uses the network continued by the real
+    downstream corridor (Haywood Ln on-ramp, Harding Pl interchange), whose merges produce the
+    queue from the demand on its ramps (``demand.on_ramp_vph`` / ``off_ramp_share`` of
+    ``x57_on``, ``x56_off``, ``x56_on``); the series keys are then unused.
+    """
+
+    kind: str = param(
+        "none", choices=("none", "speed_series", "bottleneck"), doc="congestion mechanism"
+    )
     series: str = param(
         "synthetic", doc="'synthetic' or a CIRCLES trajectory CSV to replay (speed over time)"
     )

@@ -24,16 +24,26 @@ import numpy as np
 
 from .binaries import binary
 from .coordinate import MainlineCoordinate
+from .downstream import Corridor, CorridorRamp, load_corridor
 from .errors import NetSourceError
 from .facts import NetworkFacts, Ramp, load_facts
 from .geometry import UTM_PROJ
-from .paths import DEFAULT_NET, DEFAULT_PLAIN_DIR, DEFAULT_SEGMENTS, NET_NAME, PACKAGE_DIR
+from .paths import (
+    BOTTLENECK_NET,
+    DEFAULT_NET,
+    DEFAULT_PLAIN_DIR,
+    DEFAULT_SEGMENTS,
+    NET_NAME,
+    PACKAGE_DIR,
+)
 from .segments import segment_table, write_segment_table
 
 #: Lateral distance a ramp's far end lies from the mainline's right edge [m] (geometry only).
 RAMP_LATERAL_M = 60.0
 #: Edge beyond the downstream end where scenarios impose the downstream queue.
 BOUNDARY_EDGE = "boundary"
+#: Role of the corridor's edges beyond the stretch (:mod:`.downstream`).
+DOWNSTREAM_ROLE = "downstream"
 #: Edge priorities (SUMO right-of-way at junctions): the mainline ranks above ramps.
 PRIORITY_MAINLINE = 13
 PRIORITY_RAMP = 12
@@ -169,8 +179,11 @@ class _Border:
         return np.vstack([self.at(xa), self.points[inner] - self.origin, self.at(xb)])
 
 
-def compute_layout(facts: NetworkFacts) -> Layout:
-    """Turn resolved facts into nodes, edges and connections."""
+def compute_layout(facts: NetworkFacts, corridor: Corridor | None = None) -> Layout:
+    """Turn resolved facts into nodes, edges and connections.
+
+    With a ``corridor``, the corridor continues the stretch instead of the boundary edge.
+    """
     border = _Border.of(facts)
     # Boundaries of mainline edges: both ends and every lane-section end.
     cuts = sorted({0.0, facts.length, *(v for s in facts.sections for v in (s.x_from, s.x_to))})
@@ -179,7 +192,12 @@ def compute_layout(facts: NetworkFacts) -> Layout:
     mainline, section_of = _mainline_edges(border, cuts, node_ids)
     edges = list(mainline)
     connections = _mainline_connections(mainline, section_of)
-    if facts.boundary_length_m > 0:
+    if corridor is not None:
+        more = _corridor_layout(border, mainline[-1], corridor)
+        nodes += more[0]
+        edges += more[1]
+        connections += more[2]
+    elif facts.boundary_length_m > 0:
         node, edge = _boundary_edge(border, mainline[-1])
         nodes.append(node)
         edges.append(edge)
@@ -286,6 +304,114 @@ def _boundary_edge(border: _Border, last: EdgeSpec) -> tuple[NodeSpec, EdgeSpec]
         params={"i24sim.role": "boundary"},
     )
     return NodeSpec("boundary_end", tuple(far)), edge
+
+
+def _lane_map(lanes_in: int, lanes_out: int, opening: bool) -> list[tuple[int, int]]:
+    """Lane connections where the lane count changes on the right (lane 0 is the right-most).
+
+    More lanes: the lanes shift left; with ``opening`` the right lane also feeds the new one
+    (a lane opening from the right, not one fed by an on-ramp). Fewer: the right-most lanes
+    end (an acceleration lane's dead end; an off-ramp's lane turns into the ramp).
+    """
+    if lanes_out > lanes_in:
+        shift = lanes_out - lanes_in
+        return [(i, i + shift) for i in range(lanes_in)] + ([(0, 0)] if opening else [])
+    shift = lanes_in - lanes_out
+    return [(i + shift, i) for i in range(lanes_out)]
+
+
+def _corridor_layout(
+    border: _Border, last: EdgeSpec, corridor: Corridor
+) -> tuple[list[NodeSpec], list[EdgeSpec], list[tuple[str, int, str, int]]]:
+    """Nodes, edges and connections of the corridor, straight along the stretch's last 100 m."""
+    facts = border.facts
+    end = border.at(facts.length)[0]
+    tail = end - border.at(facts.length - 100.0)[0]
+    u = tail / np.hypot(*tail)
+    right = np.array([u[1], -u[0]])
+    nodes: list[NodeSpec] = []
+    edges: list[EdgeSpec] = []
+    connections: list[tuple[str, int, str, int]] = []
+    prev, prev_node, d = last, last.to_node, 0.0
+    for k, spec in enumerate(corridor.edges):
+        node = f"dn{k + 1:02d}"
+        a, b = end + u * d, end + u * (d + spec.length_m)
+        nodes.append(NodeSpec(node, tuple(b)))
+        edge = EdgeSpec(
+            id=spec.id,
+            from_node=prev_node,
+            to_node=node,
+            lanes=spec.lanes,
+            speed=corridor.speed_limit_ms,
+            shape=np.vstack([a, b]),
+            name=f"I-24 WB from MM {spec.mm:.2f} (downstream corridor)",
+            priority=PRIORITY_MAINLINE,
+            params={"i24sim.role": DOWNSTREAM_ROLE, "i24sim.mm_from": f"{spec.mm:.3f}"},
+        )
+        edges.append(edge)
+        connections += [
+            (prev.id, i, spec.id, j)
+            for i, j in _lane_map(prev.lanes, spec.lanes, spec.on_ramp is None)
+        ]
+        if spec.on_ramp is not None:  # feeds the edge's right-most (acceleration) lane
+            ramp_node, ramp = _corridor_ramp(spec.on_ramp, a, u, right, prev.lanes, facts,
+                                             corridor, prev_node, spec.mm)  # fmt: skip
+            nodes.append(ramp_node)
+            edges.append(ramp)
+            connections.append((ramp.id, 0, spec.id, 0))
+        if spec.off_ramp is not None:  # leaves the edge's right-most lane at its end
+            mm = corridor.edges[k + 1].mm  # the diverge: where the next edge starts
+            ramp_node, ramp = _corridor_ramp(spec.off_ramp, b, u, right, spec.lanes - 1, facts,
+                                             corridor, node, mm)  # fmt: skip
+            nodes.append(ramp_node)
+            edges.append(ramp)
+            connections.append((spec.id, 0, ramp.id, 0))
+        prev, prev_node, d = edge, node, d + spec.length_m
+    return nodes, edges, connections
+
+
+def _corridor_ramp(
+    ramp: CorridorRamp,
+    gore_xy: np.ndarray,
+    u: np.ndarray,
+    right: np.ndarray,
+    lanes: int,
+    facts: NetworkFacts,
+    corridor: Corridor,
+    gore: str,
+    mm: float,
+) -> tuple[NodeSpec, EdgeSpec]:
+    """A corridor ramp curving away to the right of the gore node ``gore`` at ``gore_xy``.
+
+    ``lanes``: the through lanes it clears on the right; ``mm``: the gore's mile marker [mi].
+    """
+    d = np.linspace(0.0, ramp.length_m, 9)
+    frac = d / ramp.length_m
+    along = d if ramp.kind == "off" else d - ramp.length_m
+    lateral = lanes * facts.lane_width_m + RAMP_LATERAL_M * (frac if ramp.kind == "off"
+                                                             else frac[::-1]) ** 1.5  # fmt: skip
+    shape = gore_xy + np.outer(along, u) + np.outer(lateral, right)
+    far = f"{ramp.id}_end" if ramp.kind == "off" else f"{ramp.id}_start"
+    node = NodeSpec(far, tuple(shape[-1] if ramp.kind == "off" else shape[0]))
+    shape = np.vstack([gore_xy, shape]) if ramp.kind == "off" else np.vstack([shape, gore_xy])
+    edge = EdgeSpec(
+        id=ramp.id,
+        from_node=gore if ramp.kind == "off" else far,
+        to_node=far if ramp.kind == "off" else gore,
+        lanes=1,
+        speed=corridor.ramp_speed_ms,
+        shape=shape,
+        name=f"Exit {ramp.exit} {ramp.road} ({ramp.kind}-ramp)",
+        priority=PRIORITY_RAMP,
+        params={
+            "i24sim.role": "ramp",
+            "i24sim.kind": ramp.kind,
+            "i24sim.exit": ramp.exit,
+            "i24sim.road": ramp.road,
+            "i24sim.mm": f"{mm:.3f}",
+        },  # fmt: skip
+    )
+    return node, edge
 
 
 def _ramp_edge(border: _Border, ramp: Ramp, gore: str) -> tuple[NodeSpec, EdgeSpec]:
@@ -407,47 +533,65 @@ class BuildResult:
     net: Path
     plain: dict[str, Path]
     segments: Path
+    bottleneck: Path
+
+
+def _netconvert_layout(layout: Layout, folder: Path, net_name: str) -> tuple[Path, dict]:
+    """Plain XML of ``layout`` in ``folder/plain``, netconvert into ``folder/net_name``.
+
+    Paths in netconvert's header comment would differ between machines: they are made relative
+    to ``folder``, so a committed net is reproducible byte for byte apart from the date.
+    """
+    plain = write_plain_xml(layout, folder / DEFAULT_PLAIN_DIR.name)
+    net = folder / net_name
+    run_netconvert(plain, net)
+    net.write_text(net.read_text().replace(str(folder) + os.sep, ""))
+    return net, plain
 
 
 def build_network(
     facts_path: Path | str | None = None,
     out_dir: Path | str | None = None,
+    corridor_path: Path | str | None = None,
 ) -> BuildResult:
-    """Build the network from the facts table and write it atomically.
+    """Build the network, and the same stretch continued by the corridor, atomically.
 
     Args:
         facts_path: facts table (default: ``sumo_net/sources/i24_westbound.toml``).
-        out_dir: folder for ``i24_westbound.net.xml``, ``plain/`` and the segment table
-            (default: the ``sumo_net`` package folder, i.e. the committed network).
+        out_dir: folder for ``i24_westbound.net.xml``, ``plain/``, the segment table and
+            ``i24_westbound_bottleneck.net.xml`` (default: the ``sumo_net`` package folder,
+            i.e. the committed networks).
+        corridor_path: the corridor beyond the stretch (default
+            ``sumo_net/sources/i24_downstream.toml``).
     """
     facts = load_facts(facts_path)
+    corridor = load_corridor(corridor_path)
     out = Path(out_dir) if out_dir else PACKAGE_DIR
     layout = compute_layout(facts)
     out.mkdir(parents=True, exist_ok=True)
     with tempfile.TemporaryDirectory(dir=out, prefix=".build-") as tmp:
         tmp_dir = Path(tmp)
-        plain = write_plain_xml(layout, tmp_dir / DEFAULT_PLAIN_DIR.name)
-        net = tmp_dir / DEFAULT_NET.name
-        run_netconvert(plain, net)
-        text = net.read_text()
-        # Paths in netconvert's header comment would differ between machines: make them
-        # relative to the output folder so the committed net is reproducible byte for byte
-        # apart from the date.
-        text = text.replace(str(tmp_dir) + os.sep, "")
-        net.write_text(text)
+        net, plain = _netconvert_layout(layout, tmp_dir, DEFAULT_NET.name)
         coord = MainlineCoordinate.from_net(
             net, scale=facts.scale, s_start=facts.s_start, s_length=facts.length
         )
         seg_path = tmp_dir / DEFAULT_SEGMENTS.name
         write_segment_table(segment_table(coord), seg_path)
+        # The bottleneck net: its plain XML stays in the temporary folder (built, not kept).
+        other = tmp_dir / "bottleneck"
+        other.mkdir()
+        bottleneck, _ = _netconvert_layout(compute_layout(facts, corridor), other,
+                                           BOTTLENECK_NET.name)  # fmt: skip
         final_plain = out / DEFAULT_PLAIN_DIR.name
         if final_plain.exists():
             shutil.rmtree(final_plain)
         shutil.move(str(tmp_dir / DEFAULT_PLAIN_DIR.name), final_plain)
         os.replace(net, out / net.name)
         os.replace(seg_path, out / seg_path.name)
+        os.replace(bottleneck, out / bottleneck.name)
     return BuildResult(
         net=out / DEFAULT_NET.name,
         plain={k: final_plain / p.name for k, p in plain.items()},
         segments=out / DEFAULT_SEGMENTS.name,
+        bottleneck=out / BOTTLENECK_NET.name,
     )

@@ -11,7 +11,7 @@ import numpy as np
 import pandas as pd
 import sumolib
 
-from .coordinate import MainlineCoordinate, default_coordinate, default_net_path
+from .coordinate import ROLE_KEY, MainlineCoordinate, default_coordinate, default_net_path
 from .facts import RampPlace
 from .segments import segment_table
 
@@ -73,17 +73,22 @@ def summarize(coord: MainlineCoordinate | None = None) -> NetworkSummary:
             }
         )
     ramps = []
-    mainline = set(coord.edges)
+    ids, starts = beyond_edges(coord)
+    where = {**{e: coord.offsets[e] for e in coord.edges}, **dict(zip(ids, starts, strict=True))}
     for edge in net.getEdges():
-        if edge.getParam("i24sim.role") != "ramp":
+        if edge.getParam(ROLE_KEY) != "ramp":
             continue
         kind = edge.getParam("i24sim.kind")
         if kind == "off":
-            up = next(e for e in edge.getFromNode().getIncoming() if e.getID() in mainline)
-            x = coord.offsets[up.getID()] + up.getLength()
+            up = next(e for e in edge.getFromNode().getIncoming() if e.getID() in where)
+            x = where[up.getID()] + up.getLength()
         else:
-            down = next(e for e in edge.getToNode().getOutgoing() if e.getID() in mainline)
-            x = coord.offsets[down.getID()]
+            down = next(e for e in edge.getToNode().getOutgoing() if e.getID() in where)
+            x = where[down.getID()]
+        if x > coord.length:  # beyond the stretch: the source's mile marker
+            mm = float(edge.getParam("i24sim.mm") or "nan")
+        else:
+            mm = float(coord.mm_of_x(x)) if has_mm else float("nan")
         ramps.append(
             RampInfo(
                 id=edge.getID(),
@@ -91,7 +96,7 @@ def summarize(coord: MainlineCoordinate | None = None) -> NetworkSummary:
                 road=edge.getParam("i24sim.road") or "",
                 kind=kind,
                 x=float(x),
-                mm=float(coord.mm_of_x(x)) if has_mm else float("nan"),
+                mm=mm,
                 length=float(edge.getLength()),
                 speed=float(edge.getSpeed()),
             )
@@ -139,6 +144,31 @@ def lonlat_of_x(coord: MainlineCoordinate, x: float) -> tuple[float, float]:
     )
     lon, lat = net.convertXY2LonLat(px, py)
     return float(lon), float(lat)
+
+
+#: Roles of the edges after the mainline's downstream end: the 1-km boundary edge, or the
+#: corridor of the bottleneck network (:mod:`.downstream`).
+BEYOND_ROLES = ("boundary", "downstream")
+
+
+def beyond_edges(coord: MainlineCoordinate) -> tuple[tuple[str, ...], tuple[float, ...]]:
+    """Edges after the mainline's downstream end, in driving order, and each one's start x [m].
+
+    ``x`` continues the mainline coordinate beyond ``coord.length`` (junctions not counted:
+    it orders ramps and routes; the coordinate itself ends with the stretch).
+    """
+    net = read_net(coord.net_path)
+    ids: list[str] = []
+    starts: list[float] = []
+    edge, x = net.getEdge(coord.edges[-1]), coord.length
+    while True:
+        nxt = [e for e in edge.getOutgoing() if e.getParam(ROLE_KEY) in BEYOND_ROLES]
+        if not nxt:
+            return tuple(ids), tuple(starts)
+        edge = nxt[0]
+        ids.append(edge.getID())
+        starts.append(x)
+        x += edge.getLength()
 
 
 @cache

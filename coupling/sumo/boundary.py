@@ -7,7 +7,9 @@ edge beyond the stretch (``sumo_net``: ``boundary``, 1 km); with ``boundary.kind
 a real I-24 trace (CIRCLES CSV, the data the paper's leaders come from) or the seeded synthetic
 stop-and-go generator — so vehicles leave the stretch at the speed of the queue downstream.
 The replay is a plain SUMO ``variableSpeedSign``: it costs nothing per step and runs the same
-in ``sumo`` alone.
+in ``sumo`` alone. With ``boundary.kind = "bottleneck"`` nothing is imposed: the run's network
+continues into the real downstream corridor (``sumo_net/sources/i24_downstream.toml``), whose
+merges produce the queue.
 """
 
 from __future__ import annotations
@@ -19,7 +21,7 @@ import numpy as np
 from i24sim.coupling.sumo.leader_series import load_circles_csv, synthetic_leader
 from i24sim.scenarios.schema import Boundary, Scenario, ScenarioError
 from i24sim.sumo_net.coordinate import MainlineCoordinate
-from i24sim.sumo_net.info import read_net
+from i24sim.sumo_net.info import beyond_edges, read_net, summarize
 
 
 def boundary_series(
@@ -68,6 +70,15 @@ def boundary_lanes(coord: MainlineCoordinate) -> list[str]:
 def boundary_additional(scenario: Scenario, coord: MainlineCoordinate) -> str | None:
     """SUMO additional-file content of the boundary, or ``None`` without one."""
     b = scenario.boundary
+    if b.kind == "bottleneck":  # produced by the corridor's merges: nothing to impose
+        if not beyond_edges(coord)[0] or not any(
+            r.x > coord.length for r in summarize(coord).ramps
+        ):
+            raise ScenarioError(
+                f"{scenario.source}: boundary.kind = bottleneck: the network has no downstream"
+                " corridor (leave simulation.net empty for the committed bottleneck network)"
+            )
+        return None
     if b.kind == "none":
         return None
     lanes = boundary_lanes(coord)

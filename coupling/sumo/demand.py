@@ -16,7 +16,7 @@ import numpy as np
 
 from i24sim.scenarios.schema import Demand, ScenarioError
 from i24sim.sumo_net.coordinate import MainlineCoordinate
-from i24sim.sumo_net.info import RampInfo, read_net
+from i24sim.sumo_net.info import RampInfo, beyond_edges, read_net
 
 
 @dataclass(frozen=True)
@@ -84,31 +84,24 @@ class Topology:
         return out
 
     def route(self, entry: str, exit_: str) -> tuple[str, ...]:
-        """Edges from an entry (upstream edge or on-ramp) to an exit (off-ramp or last edge)."""
-        ramps = {r.id: r for r in self.ramps}
-        starts = self.coord.edge_start
-        ends = starts + self.coord.edge_length
-        x_in = ramps[entry].x if entry in ramps else 0.0
-        x_out = ramps[exit_].x if exit_ in ramps else self.coord.length
-        edges = [
-            e
-            for e, a, b in zip(self.coord.edges, starts, ends, strict=True)
-            if a >= x_in - 1.0 and b <= x_out + 1.0
-        ]
-        tail = (exit_,) if exit_ in ramps else self.beyond
-        return ((entry,) if entry in ramps else ()) + tuple(edges) + tail
+        """Edges from an entry (upstream edge or on-ramp) to an exit (off-ramp or the end).
 
-    @property
-    def beyond(self) -> tuple[str, ...]:
-        """Edges after the last mainline edge (the downstream boundary), in driving order."""
-        net = read_net(self.coord.net_path)
-        out, edge = [], net.getEdge(self.downstream)
-        while True:
-            nxt = [e for e in edge.getOutgoing() if e.getParam("i24sim.role") == "boundary"]
-            if not nxt:
-                return tuple(out)
-            edge = nxt[0]
-            out.append(edge.getID())
+        The mainline and the edges beyond it (the boundary edge, or the bottleneck network's
+        corridor with its own ramps) are one chain; leaving at the end drives all of it.
+        """
+        ramps = {r.id: r for r in self.ramps}
+        beyond, beyond_x = beyond_edges(self.coord)
+        edges = (*self.coord.edges, *beyond)
+        starts = np.concatenate([self.coord.edge_start, beyond_x])
+        lengths = np.concatenate([self.coord.edge_length,
+                                  [read_net(self.coord.net_path).getEdge(e).getLength()
+                                   for e in beyond]])  # fmt: skip
+        x_in = ramps[entry].x if entry in ramps else 0.0
+        x_out = ramps[exit_].x if exit_ in ramps else np.inf
+        chain = [e for e, a, n in zip(edges, starts, lengths, strict=True)
+                 if a >= x_in - 1.0 and a + n <= x_out + 1.0]  # fmt: skip
+        return ((entry,) if entry in ramps else ()) + tuple(chain) + ((exit_,) if exit_ in ramps
+                                                                       else ())  # fmt: skip
 
 
 @dataclass(frozen=True)

@@ -21,16 +21,24 @@ from i24sim.scenarios.schema import Scenario, ScenarioError
 from i24sim.sumo_net.coordinate import MainlineCoordinate, default_coordinate
 from i24sim.sumo_net.facts import load_facts
 from i24sim.sumo_net.info import summarize
+from i24sim.sumo_net.paths import BOTTLENECK_NET
 
 
 def network_for(scenario: Scenario) -> tuple[MainlineCoordinate, Path]:
-    """Mainline coordinate and net path of a scenario (default: the committed I-24 net)."""
-    if not scenario.simulation.net:
+    """Mainline coordinate and net path of a scenario.
+
+    Default: the committed I-24 net, or with ``boundary.kind = "bottleneck"`` the committed
+    net continued by the downstream corridor (the same stretch, the same coordinate).
+    """
+    if scenario.simulation.net:
+        net = resolve_path(scenario, scenario.simulation.net).resolve()
+        if not net.exists():
+            raise ScenarioError(f"{scenario.source}: simulation.net = {net}: file not found")
+    elif scenario.boundary.kind == "bottleneck":
+        net = BOTTLENECK_NET
+    else:
         coord = default_coordinate()
         return coord, coord.net_path
-    net = resolve_path(scenario, scenario.simulation.net).resolve()
-    if not net.exists():
-        raise ScenarioError(f"{scenario.source}: simulation.net = {net}: file not found")
     facts = load_facts()
     return MainlineCoordinate.from_net(net, facts.scale, facts.s_start, facts.length), net
 

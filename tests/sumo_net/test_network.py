@@ -13,6 +13,7 @@ from i24sim.sumo_net.coordinate import default_coordinate, default_net_path
 from i24sim.sumo_net.facts import load_facts
 from i24sim.sumo_net.geometry import Polyline, lonlat_to_utm
 from i24sim.sumo_net.info import summarize
+from i24sim.sumo_net.paths import BOTTLENECK_NET
 from i24sim.sumo_net.segments import SEGMENT_LENGTH_M, segment_table
 
 
@@ -169,3 +170,6 @@ def test_committed_net_is_what_the_sources_build(tmp_path):
     for kind, path in result.plain.items():
         assert path.read_text() == (committed.parent / "plain" / path.name).read_text(), kind
     assert result.segments.read_text() == (committed.parent / result.segments.name).read_text()
+    assert strip_generated_header(result.bottleneck.read_text()) == strip_generated_header(
+        BOTTLENECK_NET.read_text()
+    )

@@ -64,6 +64,7 @@ def _build(args: argparse.Namespace) -> int:
     print(f"  plain XML: {', '.join(str(p) for p in result.plain.values())}")
     print(f"  segments:  {result.segments}")
     print(f"  mainline:  {coord.length:.1f} m in {len(coord.edges)} edges")
+    print(f"  with the downstream bottleneck corridor: {result.bottleneck}")
     return 0
 
 

@@ -32,12 +32,12 @@ from .checks import (
     build,
     check_control,
     check_demand_table,
-    check_drivers,
     check_lane_changes,
     check_scenario,
     normalise_control,
     set_dotted,
 )
+from .drivers import DRIVER_MODELS, check_drivers_table, normalise_drivers, preset_keys
 from .errors import parameter
 
 SCENARIO_DIR = Path(__file__).resolve().parent
@@ -143,10 +143,21 @@ class Boundary:
 
 @dataclass(frozen=True)
 class Drivers:
-    """Human drivers: IDM with Table I and SUMO's lane changing."""
+    """Human drivers: IDM with Table I and SUMO's lane changing, or the calibrated I-24 driver.
 
-    _scenario_check: ClassVar[Check] = staticmethod(check_drivers)
+    ``model = "i24_calibrated"`` sets the keys of :data:`.drivers.I24_CALIBRATED` (Wang et al.
+    2024); a key given with another value is an error (:mod:`.drivers`).
+    """
 
+    _scenario_normalise: ClassVar[Normalise] = staticmethod(normalise_drivers)
+    _scenario_check: ClassVar[Check] = staticmethod(check_drivers_table)
+
+    model: str = param(
+        "table1",
+        choices=DRIVER_MODELS,
+        doc="table1: the keys below (defaults: Table I); i24_calibrated: the calibrated I-24"
+        " driver (Wang, de Souza, Zhang, Karbowski 2024) sets them; docs/coupling.md",
+    )
     car_following: str = param("IDM", choices=("IDM", "EIDM"), doc="SUMO carFollowModel")
     accel: float = param(1.3, lo=0.1, hi=5.0, unit="m/s^2", doc="a, Table I")
     decel: float = param(2.0, lo=0.1, hi=9.0, unit="m/s^2", doc="b, Table I")
@@ -173,6 +184,10 @@ class Drivers:
     action_step_s: float = param(
         0.0, lo=0.0, hi=2.0, unit="s", doc="SUMO actionStepLength (0 = every step)"
     )
+    max_speed_ms: float = param(
+        0.0, lo=0.0, hi=100.0, unit="m/s",
+        doc="SUMO maxSpeed of the humans (0: SUMO's default, 55.55 m/s for passenger cars)",
+    )  # fmt: skip
 
 
 @dataclass(frozen=True)
@@ -522,6 +537,9 @@ class Scenario:
         origin = origin or parameter("overrides")
         raw = self.to_dict()
         raw.pop("source")
+        if "drivers.model" in overrides:  # a new model: its preset, not the old model's values
+            for key in preset_keys():
+                raw["drivers"].pop(key)
         for key, value in overrides.items():
             table, _, name = key.partition(".")
             if table == "controller" and name in TWO_LAYER_KEYS:  # the old placement wins
@@ -536,6 +554,8 @@ class Scenario:
 #: leader sensing), a scenario at the default is a different simulation and has a new hash.
 _ADDED_KEYS: dict[tuple[str, str], Any] = {
     ("av", "first_index"): 0,
+    ("drivers", "model"): "table1",
+    ("drivers", "max_speed_ms"): 0.0,
     ("boundary", "cruise_ms"): 0.0,
     ("boundary", "interval_s"): 0.0,
     ("av", "actuation"): "instant",

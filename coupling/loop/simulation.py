@@ -43,6 +43,7 @@ from i24sim.coupling.sumo.vehicle_types import (
     AV_LANE_CHANGE_MODES,
     AV_TYPE,
     HUMAN_TYPE,
+    av_drivers,
     av_speed_mode,
 )
 from i24sim.coupling.tse.files import make_tse_feed
@@ -139,7 +140,7 @@ class _Run:
             av_type=AV_TYPE,
             speed_mode=av_speed_mode(scenario.av),
             lane_change_mode=AV_LANE_CHANGE_MODES[scenario.av.lane_change],
-            min_gap=scenario.drivers.min_gap,
+            min_gap=av_drivers(scenario).min_gap,
             route_lanes={rid: topo.lanes_along(edges) for rid, edges in files.routes.items()},
             eligible_routes=eligible,
             counted_type=HUMAN_TYPE,

@@ -4,7 +4,8 @@ from __future__ import annotations
 
 from xml.sax.saxutils import quoteattr
 
-from i24sim.scenarios.schema import AV, Scenario
+from i24sim.scenarios.drivers import av_inherited
+from i24sim.scenarios.schema import AV, Drivers, Scenario
 
 HUMAN_TYPE = "human"
 AV_TYPE = "av"
@@ -48,9 +49,24 @@ CUTIN_TYPE = "human_lc"
 counted by the AV fleet, so cut-ins do not shift which followers are AVs)."""
 
 
+def av_drivers(scenario: Scenario) -> Drivers:
+    """The ``[drivers]`` values the AV type inherits (Table I's under every ``drivers.model``).
+
+    The AV type's own values are ``[av]``'s accel, decel and emergencyDecel; it inherits
+    carFollowModel, tau, minGap, delta, length, speedFactor, laneChangeModel and the ``lc``
+    parameters (:func:`i24sim.scenarios.drivers.av_inherited`).
+    """
+    return av_inherited(scenario.drivers)
+
+
 def vtype_xml(type_id: str, scenario: Scenario, av: bool) -> str:
-    """The ``<vType>`` element of a human (Table I, ``[drivers]``) or AV (``[av]``) type."""
-    d = scenario.drivers
+    """The ``<vType>`` element of a human (``[drivers]``, its model's preset) or AV type.
+
+    The human type carries ``[drivers]`` as resolved (``drivers.model = "i24_calibrated"``: the
+    calibrated driver, with its maxSpeed); the AV type ``[av]``'s own limits and
+    :func:`av_drivers`.
+    """
+    d = av_drivers(scenario) if av else scenario.drivers
     a = scenario.av
     attrs = {
         "id": type_id,
@@ -67,6 +83,8 @@ def vtype_xml(type_id: str, scenario: Scenario, av: bool) -> str:
         "laneChangeModel": d.lane_change_model,
         "color": "red" if av else "white",
     }
+    if d.max_speed_ms > 0 and not av:
+        attrs["maxSpeed"] = d.max_speed_ms
     if d.action_step_s > 0 and not av:
         attrs["actionStepLength"] = d.action_step_s
     attrs.update(d.lc)

@@ -21,8 +21,10 @@ from i24sim.coupling.sumo.demand import Topology, check_demand
 from i24sim.coupling.sumo.network_files import network_for
 from i24sim.coupling.sumo.platoon import layout_for
 from i24sim.coupling.tse.files import load_tse_files
+from i24sim.coupling.tse.recorded import load_recorded_tse
 from i24sim.scenarios.schema import Scenario, ScenarioError
 from i24sim.sumo_net.info import summarize
+from i24sim.sumo_net.segments import segment_bounds
 
 
 def validate_platoon(scenario: Scenario) -> None:
@@ -36,6 +38,8 @@ def validate_platoon(scenario: Scenario) -> None:
         )
     if scenario.tse.feed == "files":
         load_tse_files(scenario, x_offset=0.0)
+    if scenario.tse.feed == "run":
+        load_recorded_tse(scenario, segments=None)
 
 
 @dataclass(frozen=True)
@@ -72,6 +76,9 @@ def validate_for_network(scenario: Scenario) -> None:
     check_demand(
         Topology(coord, summarize(coord).ramps), scenario.demand, scenario.source or "scenario"
     )
+    if scenario.tse.feed == "run":
+        bounds = segment_bounds(coord.length, scenario.tse.segment_length_m)
+        load_recorded_tse(scenario, (bounds[:-1], bounds[1:]))
     if scenario.boundary.kind == "speed_series" and scenario.boundary.series != "synthetic":
         series = resolve_path(scenario, scenario.boundary.series)
         if not series.exists():

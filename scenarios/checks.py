@@ -330,6 +330,8 @@ def check_scenario(obj: Any, where: str, prefix: str) -> Any:
                 f"{where}: tse.min_confidence = {number_text(obj.tse.min_confidence)} needs "
                 "tse.confidence_file"
             )
+    if obj.tse.feed == "run":
+        _check_tse_run(obj.tse, where)
     sim = obj.simulation
     _check_planner(obj, where)
     if sim.warmup_s >= sim.horizon_s:
@@ -343,6 +345,24 @@ def check_scenario(obj: Any, where: str, prefix: str) -> Any:
             f"simulation.step_s = {sim.step_s:g})"
         )
     return obj
+
+
+#: The TSE's realism knobs, already in a recorded run's snapshots (``tse.feed = "run"``).
+_RECORDED_KNOBS = ("delay_s", "bias_ms", "noise_std_ms", "dropout")
+
+
+def _check_tse_run(tse: Any, where: str) -> None:
+    """``tse.feed = "run"``: a run folder, and no realism knob applied a second time."""
+    if not tse.run:
+        raise ScenarioError(f"{where}: tse.run is empty (needed with tse.feed = run)")
+    for key in _RECORDED_KNOBS:
+        value = getattr(tse, key)
+        if value:
+            raise ScenarioError(
+                f"{where}: tse.{key} = {number_text(value)} with tse.feed = run (the recorded"
+                " snapshots already carry the recording run's delay, bias, noise and dropout;"
+                " set 0)"
+            )
 
 
 def _multiple_of_step(value: float, step: float) -> bool:

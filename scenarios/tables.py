@@ -300,7 +300,14 @@ class TSE:
         804.67, lo=100.0, hi=5000.0, unit="m", doc="segment length (0.5 mi)"
     )
     feed: str = param(
-        "detectors", choices=("detectors", "files"), doc="TSE from detectors or read from files"
+        "detectors",
+        choices=("detectors", "files", "run"),
+        doc="TSE from detectors, read from files, or replayed from a run's tse.parquet (open loop)",
+    )
+    run: str = param(
+        "",
+        doc="run: a finished run folder whose recorded TSE the AVs get at its publication times"
+        " ({seed} = the scenario's seed); docs/coupling.md",
     )
     segments_file: str = param("", doc="files: segment positions (JSON list or CSV column x) [m]")
     speeds_file: str = param(
@@ -575,6 +582,7 @@ _ADDED_KEYS: dict[tuple[str, str], Any] = {
     ("simulation", "kind"): "network",
     ("tse", "feed"): "detectors",
     ("tse", "segments_file"): "",
+    ("tse", "run"): "",
     ("tse", "speeds_file"): "",
     ("tse", "x_origin"): "leader",
     ("tse", "speed_unit"): "m/s",

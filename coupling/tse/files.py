@@ -46,6 +46,7 @@ import pandas as pd
 from i24sim.coupling.execution.paths import resolve_path
 from i24sim.coupling.sumo.run_files import RunFiles
 from i24sim.coupling.tse.feed import Snapshot, SnapshotRecorder, TSEFeed, TSESource, apply_realism
+from i24sim.coupling.tse.recorded import RecordedTSEFeed, load_recorded_tse
 from i24sim.scenarios.schema import TSE, Scenario, ScenarioError
 
 #: Factors to m/s of the accepted speed units.
@@ -324,13 +325,15 @@ def inrix_overrides(folder: Path) -> dict[str, str] | None:
 
 
 def tse_source(scenario: Scenario, leader_speeds: Path | None = None) -> str:
-    """What a scenario's TSE really is: ``detectors``, ``inrix``, ``leader`` or ``files``.
+    """What a scenario's TSE really is: ``detectors``, ``inrix``, ``leader``, ``files``, ``run``.
 
     ``inrix``: the file feed on a drive folder's ``segments.json`` (as starts) and
     ``speed.csv``; ``leader``: the file feed on ``leader_speeds`` (the static leader TSE that
     ``paper-table --tse leader`` writes); ``files``: any other file feed.
     """
     k = scenario.tse
+    if k.feed == "run":
+        return "run"
     if k.feed != "files":
         return "detectors"
     seg, spd = resolve_path(scenario, k.segments_file), resolve_path(scenario, k.speeds_file)
@@ -385,8 +388,11 @@ TSE_SEED_OFFSET = 7919
 
 
 def make_tse_feed(scenario: Scenario, files: RunFiles) -> TSESource:
-    """The TSE feed of a run: detectors (``tse.feed = detectors``) or files."""
+    """The TSE feed of a run: detectors (``tse.feed = detectors``), files, or a recorded run."""
     seed = scenario.seed + TSE_SEED_OFFSET
+    if scenario.tse.feed == "run":
+        segments = (files.layout.x_start, files.layout.x_end)
+        return RecordedTSEFeed(load_recorded_tse(scenario, segments))
     if scenario.tse.feed == "files":
         layout = files.platoon
         leader_relative = layout is not None and scenario.tse.x_origin == "leader"

@@ -171,8 +171,9 @@ def tse_overrides(
     """Scenario keys for the TSE of one input under ``--tse mode`` (``{}``: as the scenario).
 
     ``auto`` gives a drive folder's own INRIX estimate unless the scenario already reads files
-    (``tse.feed = "files"``, kept as it is); ``inrix`` requires one; ``leader`` writes the
-    static leader TSE to ``OUT/tse/NAME/``; ``detectors`` keeps the scenario's TSE.
+    or a recorded run (``tse.feed = "files"`` or ``"run"``, kept as it is); ``inrix`` requires
+    one; ``leader`` writes the static leader TSE to ``OUT/tse/NAME/``; ``detectors`` keeps the
+    scenario's TSE.
 
     Raises:
         ScenarioError: ``inrix`` without INRIX files, INRIX files that come without their
@@ -184,7 +185,7 @@ def tse_overrides(
         seg, spd = write_tse_files(leader_tse_dir(out, name), x, np.zeros(1), speed[None, :])
         return {"tse.feed": "files", "tse.segments_file": str(seg.resolve()),
                 "tse.speeds_file": str(spd.resolve()), "tse.x_origin": "leader"}  # fmt: skip
-    if mode == "detectors" or (mode == "auto" and scenario.tse.feed == "files"):
+    if mode == "detectors" or (mode == "auto" and scenario.tse.feed in ("files", "run")):
         return {}
     drive = Path(item) if not item.startswith(SYNTHETIC_PREFIX) and _is_drive(Path(item)) else None
     inrix = inrix_overrides(drive) if drive is not None else None
@@ -449,6 +450,8 @@ def _tse_record(scenario: Scenario, source: str) -> dict[str, object]:
                       tse_segment_positions=k.segment_positions,
                       tse_confidence_file=k.confidence_file,
                       tse_min_confidence=k.min_confidence)  # fmt: skip
+    if k.feed == "run":
+        record["tse_run"] = k.run
     return record
 
 

@@ -55,6 +55,8 @@ from i24sim.sumo_net.coordinate import x_from_offsets
 from .energy import FuelModel, fuel_rate, grams_to_gallons, mpg
 from .metrics import NEIGHBOUR_M, Stretch, frame_metrics
 from .results import json_number
+from .time_split import Exits, TimeSplit, time_split
+from .time_split import Rows as SplitRows
 
 __all__ = [
     "BREAKDOWN_SPEED_MS",
@@ -171,6 +173,9 @@ class TrafficMetrics:
             rows measured). A vehicle near two AVs counts once per AV sample.
         extra: the values of the metric registry's own functions by key
             (:func:`.metrics.frame_metrics`, e.g. ``stops_per_vehicle``).
+        time_split: where the travel time goes (:mod:`.time_split`: N-curves of the
+            mainline, the delay in / upstream of the downstream queue, vehicle-hours by
+            region, exit headways at ``x_range[1]``).
     """
 
     through_vehicles: int
@@ -198,14 +203,17 @@ class TrafficMetrics:
     speed_std_vehicle_ms: float
     neighbours: dict
     extra: dict = field(default_factory=dict)
+    time_split: TimeSplit | None = field(default=None, repr=False)
 
     def to_dict(self) -> dict:
-        """JSON-able scalars (no tables; ``neighbour_*``, then ``extra``'s; NaN: None)."""
+        """JSON-able scalars: fields, ``neighbour_*``, ``extra``, ``time_split`` (NaN: None)."""
         out: dict = {}
         for name, value in self.__dict__.items():
             if isinstance(value, pd.DataFrame):
                 continue
-            if name in ("neighbours", "extra"):
+            if name == "time_split":
+                out.update(value.to_dict() if value is not None else {})
+            elif name in ("neighbours", "extra"):
                 prefix = "neighbour_" if name == "neighbours" else ""
                 for key, item in value.items():
                     out[f"{prefix}{key}"] = json_number(item)
@@ -379,7 +387,13 @@ def traffic_metrics(
     on_stretch = measured & (x >= x0) & (x <= x1)
     through = lanes.narrowest(on_stretch) if lanes is not None else 0
     flow = _throughput(leave, through, warmup_s, horizon_s, starts, lengths, window_s)
-    queue = _queue(t, x, v, length_m, warmup_s, horizon_s)
+    grid = _queue_grid(t, x, v, length_m, warmup_s, horizon_s)
+    is_av = _is_av(frame, av_ids)
+    split = time_split(
+        _split_rows(grid, vid, t, x, v, dt),
+        _exits(leave, lanes, is_av, flow["throughput"], warmup_s, window_s),
+        length_m=length_m, warmup_s=warmup_s, horizon_s=horizon_s, free_speed_ms=free_speed_ms,
+    )  # fmt: skip
 
     vm = v[measured]
     vkt_km = float(vm.sum() * dt / 1000.0)
@@ -391,7 +405,7 @@ def traffic_metrics(
         delay_h=delay_h,
         delay_per_km_s=delay_h * 3600.0 / vkt_km if vkt_km > 0 else float("nan"),
         **flow,
-        **queue,
+        **_queue(grid, length_m),
         speed_std_spacetime_ms=_spacetime_std(
             t[on_stretch], x[on_stretch], v[on_stretch], warmup_s, x0
         ),
@@ -400,7 +414,51 @@ def traffic_metrics(
         extra=frame_metrics(
             Stretch(vid[on_stretch], t[on_stretch], x[on_stretch], v[on_stretch], dt)
         ),
+        time_split=split,
     )
+
+
+def _is_av(frame: pd.DataFrame, av_ids: Iterable[str] | None) -> np.ndarray:
+    """Per vehicle code of the (sorted) frame: the vehicle is one of ``av_ids``."""
+    names = pd.Categorical(frame["id"]).categories.astype(str)
+    return np.asarray(names.isin([str(a) for a in av_ids or ()]), dtype=bool)
+
+
+def _split_rows(
+    grid: _QueueGrid, vid: np.ndarray, t: np.ndarray, x: np.ndarray, v: np.ndarray, dt: float
+) -> SplitRows:
+    """The rows of :func:`.time_split.time_split` with their queue-grid region."""
+    queue = grid.in_queue()
+    measured = grid.cell >= 0
+    slow = np.zeros(t.size, dtype=bool)
+    cell_speed = np.full(t.size, np.nan)
+    slow[measured] = grid.slow.ravel()[grid.cell[measured]]
+    cell_speed[measured] = grid.mean.ravel()[grid.cell[measured]]
+    return SplitRows(vid, t, x, v, queue, slow & ~queue, cell_speed, dt)
+
+
+def _exits(
+    leave: _Crossings,
+    lanes: _Lanes | None,
+    is_av: np.ndarray,
+    throughput: pd.DataFrame,
+    warmup: float,
+    width: float,
+) -> Exits:
+    """The crossings of the downstream end with their lane, class and discharge window.
+
+    The lane (from the left) is the row's after the crossing, or before it when that one is
+    on an internal junction lane.
+    """
+    if lanes is None:
+        lane = np.zeros(leave.row.size, dtype=np.int64)
+    else:
+        left = lanes.left()
+        lane = np.where(left[leave.row + 1] >= 0, left[leave.row + 1], left[leave.row])
+    n = len(throughput)
+    window = np.clip(_window_index(leave.time, warmup, width, n), 0, n - 1)
+    discharge = _discharge_windows(throughput)[window] & (leave.time >= warmup)
+    return Exits(leave.time, lane, is_av[leave.vehicle], discharge)
 
 
 def _check_arguments(
@@ -566,7 +624,7 @@ def _throughput(
             "mean_speed_ms": speed,
         }
     )
-    slow = np.flatnonzero((count > 0) & (speed < BREAKDOWN_SPEED_MS))
+    slow = np.flatnonzero(_discharge_windows(table))
     nan = float("nan")
     if slow.size:
         breakdown = float(starts[slow[0]])
@@ -586,10 +644,42 @@ def _throughput(
     }
 
 
-def _queue(
+@dataclass(frozen=True)
+class _QueueGrid:
+    """The 100 m x 1 min grid of the queue after warm-up.
+
+    ``slow``: slow cells (mean speed below :data:`QUEUE_SPEED_MS`, at least
+    :data:`QUEUE_MIN_ROWS` rows), ``mean``: cell mean speeds [m/s] (NaN: no row), ``head``:
+    the downstream queue's head cell per minute (NaN: none), ``cell``: flat cell index of every
+    row (-1: outside ``[warmup, horizon)``).
+    """
+
+    minutes: np.ndarray  # [s] minute starts
+    slow: np.ndarray  # (minutes, cells) bool
+    mean: np.ndarray  # (minutes, cells) [m/s]
+    head: np.ndarray  # (minutes,) cell index, NaN: no downstream queue
+    cell: np.ndarray  # (rows,) flat index minute * cells + cell, -1: not measured
+
+    def in_queue(self) -> np.ndarray:
+        """Every row is in the downstream queue (its cell at or downstream of the head)."""
+        nx = self.slow.shape[1]
+        ok = self.cell >= 0
+        head = np.append(self.head, np.nan)[np.where(ok, self.cell // nx, -1)]
+        with np.errstate(invalid="ignore"):
+            return ok & (self.cell % nx >= head)
+
+
+def _discharge_windows(throughput: pd.DataFrame) -> np.ndarray:
+    """Windows of the queue discharge: vehicles left, mean speed below the breakdown's."""
+    with np.errstate(invalid="ignore"):
+        speed = throughput["mean_speed_ms"].to_numpy(float)
+        return (throughput["vehicles"].to_numpy() > 0) & (speed < BREAKDOWN_SPEED_MS)
+
+
+def _queue_grid(
     t: np.ndarray, x: np.ndarray, v: np.ndarray, length: float, warmup: float, horizon: float
-) -> dict:
-    """Queue fields of :class:`TrafficMetrics`: the per-minute 100 m x 60 s speed grid."""
+) -> _QueueGrid:
+    """The queue grid of the rows (see :class:`_QueueGrid`)."""
     minutes, _ = _windows(warmup, horizon, QUEUE_DT_S)
     nx, nt = max(1, math.ceil(length / QUEUE_DX_M)), len(minutes)
     m = (t >= warmup) & (t < horizon)
@@ -598,10 +688,20 @@ def _queue(
     rows = np.bincount(flat, minlength=nx * nt).reshape(nt, nx)
     total = np.bincount(flat, v[m], minlength=nx * nt).reshape(nt, nx)
     with np.errstate(invalid="ignore", divide="ignore"):
-        queued = (rows >= QUEUE_MIN_ROWS) & (total / rows < QUEUE_SPEED_MS)
+        mean = total / rows
+        slow = (rows >= QUEUE_MIN_ROWS) & (mean < QUEUE_SPEED_MS)
+    head = np.array([_downstream_head(row) for row in slow])
+    cell = np.full(t.size, -1, dtype=np.int64)
+    cell[m] = flat
+    return _QueueGrid(minutes, slow, mean, head, cell)
+
+
+def _queue(grid: _QueueGrid, length: float) -> dict:
+    """Queue fields of :class:`TrafficMetrics` from the per-minute 100 m x 60 s speed grid."""
+    queued, minutes = grid.slow, grid.minutes
     has = queued.any(axis=1)
     any_head = np.where(has, np.argmax(queued, axis=1) * QUEUE_DX_M, np.nan)
-    head = np.array([_downstream_head(row) for row in queued]) * QUEUE_DX_M
+    head = grid.head * QUEUE_DX_M
     extent = np.where(np.isfinite(head), length - head, 0.0)
     first = np.flatnonzero(has)
     first_slow = (

@@ -7,9 +7,10 @@ from its own queue grid and crossings and stores the :class:`TimeSplit` in its
 
 * **N-curves** of the mainline ``[0, length]``: a vehicle *enters* at its first mainline row
   and *leaves* one FCD period after its last one. It entered at the upstream end (x = 0) when
-  that row is within :data:`END_REACH_MS` x dt of x = 0, otherwise from an on-ramp; it left at
-  the downstream end when its last row is that close to ``length``, otherwise by an off-ramp
-  (a vehicle with a row in the last FCD period is still on the mainline at the horizon). The
+  that row is within :data:`END_REACH_MS` x dt + :data:`END_MARGIN_M` of x = 0, otherwise
+  from an on-ramp; it left at the downstream end when its last row is that close to
+  ``length``, otherwise by an off-ramp (a vehicle with a row in the last FCD period is still
+  on the mainline at the horizon). The
   entry curve counts both kinds of entries, the exit curve both kinds of exits, each kind also
   on its own; the exit curve is 0 at the warm-up and the entry curve starts at the vehicles on
   the mainline then, so the vertical distance between them is the number of vehicles on the
@@ -41,12 +42,24 @@ import pandas as pd
 
 from .results import json_number
 
-__all__ = ["END_REACH_MS", "REGIONS", "SLOWED_MS", "Exits", "Rows", "TimeSplit", "time_split"]
+__all__ = [
+    "END_MARGIN_M",
+    "END_REACH_MS",
+    "REGIONS",
+    "SLOWED_MS",
+    "Exits",
+    "Rows",
+    "TimeSplit",
+    "time_split",
+]
 
 #: Upper bound of any vehicle's speed [m/s]: a first (last) mainline row within this speed x
-#: one FCD period of the mainline's end has just passed it (35 m at the 1-Hz FCD for the fastest
-#: driver, 1.25 x 31.29 m/s = 39 m/s; the nearest ramp is 2.2 km from either end).
+#: one FCD period, plus :data:`END_MARGIN_M`, of the mainline's end has just passed it (the
+#: fastest driver, 1.25 x 31.29 m/s = 39 m/s; the nearest ramp is 2.2 km from either end).
 END_REACH_MS = 50.0
+#: ... plus a car's length [m]: SUMO inserts a vehicle with its rear at the lane's start and
+#: reports its front.
+END_MARGIN_M = 10.0
 #: Upper bound of "slowed" traffic [m/s]: about the HCM speed at capacity of a 70-mph basic
 #: freeway segment, 2,400 pc/h/ln at 45 pc/mi/ln = 53.3 mph = 23.8 m/s (HCM 6th ed., Exhibit
 #: 12-6), rounded to the 5-m/s bins of the fuel attribution: faster cells are free flow.
@@ -139,6 +152,19 @@ class TimeSplit:
             out[cls] = {"exits": s.size, "median_s": q[1], "p25_s": q[0], "p75_s": q[2]}
         return out
 
+    def av_headway_excess_pct(self) -> float:
+        """The AVs' headway beyond the humans' mean, % of all headway time (discharge).
+
+        Over the exits of the discharge windows: ``100 sum_AV (h - mean_human) / sum h``, the
+        share of the discharge time the AVs' longer gaps take, about the discharge flow they
+        cost (0 for AVs that keep the humans' headways; NaN: no AV or no human exit).
+        """
+        h = self.headways[self.headways["discharge"]]
+        av, human = h.loc[h["av"], "headway_s"], h.loc[~h["av"], "headway_s"]
+        if not (len(av) and len(human)):
+            return math.nan
+        return float(100.0 * (av - human.mean()).sum() / h["headway_s"].sum())
+
     def to_dict(self) -> dict:
         """The scalars of the metric registry (NaN: None)."""
         out = {"delay_queue_h": self.delay_queue_h, "delay_upstream_h": self.delay_upstream_h}
@@ -172,7 +198,7 @@ def _ends(rows: Rows, length_m: float, horizon_s: float) -> pd.DataFrame:
     v = rows.vehicle
     first = np.flatnonzero(np.r_[True, v[1:] != v[:-1]]) if v.size else np.zeros(0, int)
     last = np.r_[first[1:] - 1, v.size - 1] if v.size else np.zeros(0, int)
-    reach = END_REACH_MS * rows.dt
+    reach = END_REACH_MS * rows.dt + END_MARGIN_M
     on = rows.time[last] >= horizon_s - 1.5 * rows.dt
     down = rows.x[last] > length_m - reach
     return pd.DataFrame(

@@ -45,6 +45,7 @@ from i24sim.tools.analysis.waves import fcd_grid
 
 from .collisions import collision_lines, write_collision_figures
 from .common import FIGURES_DIR, LABELS, SPEED_RANGE, number, pct_text, signed
+from .time_split import N_CURVES_CAPTION, N_CURVES_PNG, plot_n_curves, time_split_lines
 from .traffic_table import TRAFFIC_CAPTION, TRAFFIC_PNG, plot_traffic, traffic_lines
 from .validation_report import (
     DRIVES_PNG,
@@ -71,6 +72,7 @@ FIGURES = {
     " uniform-kernel desired speed (Fig. 3).",
     MPG_BY_ORDER_PNG: "MPG of each vehicle by insertion order, both runs.",
     TRAFFIC_PNG: TRAFFIC_CAPTION,
+    N_CURVES_PNG: N_CURVES_CAPTION,
     DRIVES_PNG: "Probe drives of the human-driven run vs the real westbound drives: speed"
     " traces over distance, speed and acceleration distributions (validation).",
     WAVES_PNG: "15-mph wave encounters of every vehicle in MM 58.75-62.6, both runs vs the"
@@ -439,6 +441,7 @@ def write_figures(scores: PairScores, figures: Path) -> list[Path]:
         plot_desired_speed(scores.ctrl, w, figures),
         plot_mpg_by_order(runs, figures),
         plot_traffic({kind: runs[kind].traffic for kind in RUN_KINDS}, figures),
+        plot_n_curves({kind: runs[kind].traffic for kind in RUN_KINDS}, figures),
     ]
     extra = (write_drives_figure(scores.validation, figures),
              write_waves_figure(scores.validation, figures))  # fmt: skip
@@ -464,6 +467,8 @@ def report_lines(
         *smoothness_lines(ctrl, scores.smoothness),
         "",
         *traffic_lines(base.traffic, ctrl.traffic),
+        "",
+        *time_split_lines(base.traffic, ctrl.traffic),
         "",
         *attribution_lines(scores.attribution),
         "",

@@ -232,7 +232,8 @@ def n_curves(rows: Rows, length_m: float, warmup_s: float, horizon_s: float) -> 
     for kind in ("end", "ramp"):
         out[f"entered_{kind}"] = count(ends.loc[ends["entry"] == kind, "t_in"].to_numpy(), t0)
         out[f"left_{kind}"] = count(gone.loc[gone["exit"] == kind, "t_out"].to_numpy(), t0)
-    out["on_mainline"] = np.bincount(np.searchsorted(grid, rows.time[np.isin(rows.time, grid)]),
+    measured = (rows.time >= warmup_s) & (rows.time < horizon_s)
+    out["on_mainline"] = np.bincount(np.searchsorted(grid, rows.time[measured]),
                                      minlength=grid.size)  # fmt: skip
     return pd.DataFrame(out)
 
@@ -251,23 +252,28 @@ def _vehicle_delays(
     free_speed_ms: float,
 ) -> pd.DataFrame:
     """Per vehicle with measured rows: entry, exit, time, distance, delay in / outside the queue."""
-    ends = _ends(rows, length_m, horizon_s).set_index(np.unique(rows.vehicle))
+    ends = _ends(rows, length_m, horizon_s)
+    codes = rows.vehicle[ends["first"].to_numpy()]  # one per vehicle, in row order
+    _, index = np.unique(rows.vehicle, return_inverse=True)  # vehicle -> 0..n-1 (sorted codes)
+    n = codes.size
     delay = _row_delay(rows, free_speed_ms)
-    frame = pd.DataFrame(
+    i, queue = index[measured], rows.queue[measured]
+
+    def total(weights: np.ndarray | None) -> np.ndarray:
+        return np.bincount(i, weights, minlength=n)
+
+    per = pd.DataFrame(
         {
-            "vehicle": rows.vehicle,
-            "time_s": rows.dt,
-            "distance_m": rows.speed * rows.dt,
-            "delay_queue_s": np.where(rows.queue, delay, 0.0),
-            "delay_upstream_s": np.where(rows.queue, 0.0, delay),
+            "vehicle": codes,
+            "entry": np.where(ends["t_in"].to_numpy() < warmup_s, "before", ends["entry"]),
+            "exit": ends["exit"].to_numpy(),
+            "time_s": total(None) * rows.dt,
+            "distance_m": total(rows.speed[measured]) * rows.dt,
+            "delay_queue_s": total(np.where(queue, delay[measured], 0.0)),
+            "delay_upstream_s": total(np.where(queue, 0.0, delay[measured])),
         }
-    )[measured]
-    per = frame.groupby("vehicle").sum()
-    ends = ends.loc[per.index]
-    before = ends["t_in"].to_numpy() < warmup_s
-    per.insert(0, "entry", np.where(before, "before", ends["entry"].to_numpy()))
-    per.insert(1, "exit", ends["exit"].to_numpy())
-    return per.reset_index()
+    )
+    return per[total(None) > 0].reset_index(drop=True)
 
 
 def _regions(rows: Rows, measured: np.ndarray, free_speed_ms: float) -> pd.DataFrame:

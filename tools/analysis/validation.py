@@ -35,6 +35,7 @@ from i24sim.coupling.execution.run_folder import (
 )
 from i24sim.scenarios.schema import Scenario
 
+from .corridor import corridor_speeds
 from .drives import (
     Drive,
     DriveComparison,
@@ -121,6 +122,9 @@ ANCHORS: tuple[Anchor, ...] = (
            ("heavy",), "I-24 MOTION, heavy days: 25-50 km/h"),
     Anchor("bottleneck_km", "congestion first appears this far upstream of the end", "km",
            (0.0, 1.0), CONGESTED, "TDOT radar: bottleneck downstream of the stretch (MM 55.6)"),
+    Anchor("corridor_queue_kmh", "bottleneck corridor: queue speed at MM 56.0-56.8", "km/h",
+           (32.2, 48.3), CONGESTED,
+           "TDOT radar: 20-30 mph at MM 56.0-56.7, ~06:00-09:00 (bottleneck runs only)"),
     Anchor("congested_end_min", "congested period at the downstream end", "min", (150.0, 180.0),
            (), "TDOT radar: 20-30 mph at MM 56.0-56.7, ~06:00-09:00 (a 1-h run cannot show it)",
            0),
@@ -367,6 +371,11 @@ def validate_run(
                                               tail_ms=FRONT_MS + mph * MPH))
              for mph in TAIL_HYSTERESIS_MPH}  # fmt: skip
     values.update(_wave_values(waves, motion, real_values, notes))
+    corridor = corridor_speeds(run.path, warmup_s)
+    values["corridor_queue_kmh"] = corridor.radar_speed_ms * 3.6
+    if corridor.first_breakdown is not None:
+        edge, start = corridor.first_breakdown
+        notes["corridor_queue_kmh"] = f"first breakdown: {edge} at {start / 60:.0f} min"
     if comparison is not None:
         s, r = comparison.sim, comparison.real
         values["probe_travel_time_min"] = _nan(s.get("median_travel_time_s")) / 60.0

@@ -166,7 +166,8 @@ def command_speed(
     - no usable TSE (every segment NaN): the upper layer falls back to the AV's own speed,
       ``v_des = v``, so the law degrades to gap regulation plus the safety filter (and to
       holding the current speed without a leader). Missing segments among valid ones are
-      bridged by the profile's interpolation and never give NaN.
+      bridged by the profile's interpolation and never give NaN;
+    - ``params.upper = "none"``: no upper layer, ``v_des = v_max`` (the TSE is not read).
 
     Args:
         x: AV positions ``x_alpha`` on the mainline coordinate [m], shape ``(n_av,)``.
@@ -184,5 +185,8 @@ def command_speed(
     p = _DEFAULT_PARAMS if params is None else params
     v = np.asarray(v, dtype=float)
     profile = SpeedProfile(seg_x, seg_v)
-    v_des = v if profile.empty else profile.desired(x, p.w, p.kernel)
+    if p.upper == "none":  # no upper layer: cruise at the cap
+        v_des = np.full(v.shape, p.v_max)
+    else:
+        v_des = v if profile.empty else profile.desired(x, p.w, p.kernel)
     return control_law(v, s, v_l, a_l, v_des, p)

@@ -41,6 +41,10 @@ _AUTHORS = "authors' code"
 """The authors' public code, as the ``source`` of the guards the paper leaves implicit."""
 
 
+#: The upper layer's choices (:attr:`ControllerParams.upper`).
+UPPER_LAYERS = ("tse", "none")
+
+
 @dataclass(frozen=True, slots=True)
 class ControllerParams:
     """Parameters of the two-layer controller (Table III), its implicit guards and its variant.
@@ -64,6 +68,9 @@ class ControllerParams:
             ``"triangular"`` or ``"quartic"``.
         variant: ``"paper"`` (the paper's equations) or ``"authors"`` (the authors' code,
             all of :data:`DEVIATIONS`).
+        upper: the upper layer: ``"tse"`` (the paper's: ``v_des`` from the TSE, eqs. 2-3) or
+            ``"none"`` (``v_des = v_max``, the road's limit: gap regulation and the safety
+            filter only, an ACC at ``h_des``; a component study's ablation).
         deviations: with ``variant = "paper"``, any of :data:`DEVIATIONS`, to switch on one
             element of the authors' code at a time (ablations).
 
@@ -93,6 +100,9 @@ class ControllerParams:
     )  # fmt: skip
     kernel: str = param("uniform", choices=KERNELS, doc="desired-speed kernel, eq. (2)")
     variant: str = param("paper", choices=VARIANTS, doc="control-law variant")
+    upper: str = param(
+        "tse", choices=UPPER_LAYERS, doc="upper layer: tse (eqs. 2-3) or none (v_des = v_max)"
+    )
     deviations: tuple[str, ...] = param(
         (),
         choices=DEVIATIONS,

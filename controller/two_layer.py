@@ -217,9 +217,12 @@ class TwoLayerController(BaseController):
         if ids != self._ids:
             self._rebind(ids)
         w, kernel = self.params.w, self.params.kernel
-        v_des = self._profiles.evaluate(
-            profiles, x, v, lambda profile, at: profile.desired(at, w, kernel)
-        )
+        if self.params.upper == "none":  # no upper layer: cruise at the cap (an ACC)
+            v_des = np.full(n, self.params.v_max)
+        else:
+            v_des = self._profiles.evaluate(
+                profiles, x, v, lambda profile, at: profile.desired(at, w, kernel)
+            )
 
         if not self._deviations:
             self._last_v_des = v_des

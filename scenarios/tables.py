@@ -586,6 +586,7 @@ _ADDED_KEYS: dict[tuple[str, str], Any] = {
     ("av", "aeb"): "off",
     ("av", "aeb_margin_m"): 2.0,
     ("controller", "deviations"): [],
+    ("controller", "upper"): "tse",
     ("controller", "kind"): "two_layer",
     ("controller", "params"): {},
     ("simulation", "kind"): "network",

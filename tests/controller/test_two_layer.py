@@ -175,6 +175,31 @@ def test_paper_variant_without_tse_uses_own_speed():
     np.testing.assert_allclose(got, [19.0, 13.0])
 
 
+def test_without_the_upper_layer_the_desired_speed_is_the_cap():
+    """``upper = "none"``: an ACC at ``h_des`` cruising at ``v_max``, whatever the TSE says."""
+    params = ControllerParams(upper="none", v_max=31.29)
+    ctrl = TwoLayerController(params)
+    ctrl.set_tse(FLAT_X, [10.0, 10.0])  # a slow TSE the upper layer would follow
+    x, v, s = [0.0, 0.0], [20.0, 25.0], [200.0, INF]
+    got = ctrl.step_arrays(["a", "b"], x, v, s, [20.0, NAN], [0.0, NAN])
+    np.testing.assert_array_equal(ctrl.last_desired_speed, [31.29, 31.29])
+    ref = command_speed(
+        np.array(x),
+        np.array(v),
+        np.array(s),
+        np.array([20.0, NAN]),
+        np.array([0.0, NAN]),
+        FLAT_X,
+        np.array([31.29, 31.29]),
+        params,
+    )
+    np.testing.assert_array_equal(got, ref)
+    with_tse = TwoLayerController(ControllerParams(v_max=31.29))
+    with_tse.set_tse(FLAT_X, [10.0, 10.0])
+    with_tse.step_arrays(["a", "b"], x, v, s, [20.0, NAN], [0.0, NAN])
+    assert (with_tse.last_desired_speed < 31.29).all()
+
+
 def test_paper_variant_is_memoryless():
     ctrl = TwoLayerController()
     ctrl.set_tse(FLAT_X, [20.0, 20.0])

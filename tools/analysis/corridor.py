@@ -22,6 +22,8 @@ import pyarrow.compute as pc
 import pyarrow.parquet as pq
 
 from i24sim.coupling.execution.run_folder import FCD, MAINLINE, RunFolder
+from i24sim.sumo_net.coordinate import MainlineCoordinate
+from i24sim.sumo_net.info import beyond_edges, read_net
 
 from .traffic import BREAKDOWN_SPEED_MS, WINDOW_S
 
@@ -52,9 +54,6 @@ class CorridorSpeeds:
 
 def _beyond_of_net(net: Path) -> list[dict]:
     """``mainline.json``'s ``beyond`` for a run folder written before it had one."""
-    from i24sim.sumo_net.coordinate import MainlineCoordinate
-    from i24sim.sumo_net.info import beyond_edges, read_net
-
     if not net.is_file():
         return []
     coord = MainlineCoordinate.from_net(net)

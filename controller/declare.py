@@ -52,6 +52,8 @@ class Param:
             after the range).
         doc: what it means, one line.
         source: where the default comes from (``"Table III"``), if anywhere.
+        path: whether the value (a string) is a file path; a scenario's relative path is then
+            resolved against the scenario file's folder when the run starts (by the coupling).
     """
 
     lo: float | None = None
@@ -62,6 +64,7 @@ class Param:
     unit: str = ""
     doc: str = ""
     source: str = ""
+    path: bool = False
 
     def allowed(self) -> str:
         """The allowed values without a verb: ``[0, 3600] s``, ``> 0``, ``a | b``, or ``""``."""
@@ -122,6 +125,7 @@ def param(
     unit: str = "",
     doc: str = "",
     source: str = "",
+    path: bool = False,
 ) -> Any:
     """A dataclass field with its :class:`Param` (the arguments but ``default`` are its fields).
 
@@ -136,6 +140,7 @@ def param(
         unit=unit,
         doc=doc,
         source=source,
+        path=path,
     )
     meta = {PARAM: spec}
     if isinstance(default, dict | list):

@@ -13,6 +13,7 @@ import os
 import sys
 
 from .baselines import FollowerStopper, PISaturation
+from .circles_rl import CirclesRL
 from .two_layer import TwoLayerController
 
 #: The controllers that ship with i24sim, by ``controller.kind``.
@@ -20,6 +21,7 @@ BUILTIN: dict[str, type] = {
     "two_layer": TwoLayerController,
     "follower_stopper": FollowerStopper,
     "pi_saturation": PISaturation,
+    "circles_rl": CirclesRL,
 }
 
 

@@ -37,3 +37,17 @@ def shared_motion_waves() -> Path:
     if not path.is_dir():
         pytest.skip("../shared/reference/i24_motion_waves is not available")
     return path
+
+
+#: The CIRCLES RL checkpoint of ../shared (issue 25; never copied into the repository).
+CIRCLES_RL_CHECKPOINT = (
+    SHARED / "reference" / "circles_rl" / "2021_08_vandertest_controller" / "checkpoint_800.zip"
+)
+
+
+@pytest.fixture(scope="session")
+def circles_rl_checkpoint() -> Path:
+    """The CIRCLES 2021 PPO checkpoint of ../shared/reference/circles_rl (skips when absent)."""
+    if not CIRCLES_RL_CHECKPOINT.is_file():
+        pytest.skip("../shared/reference/circles_rl is not available")
+    return CIRCLES_RL_CHECKPOINT

@@ -72,11 +72,24 @@ BASE_SCENARIO = "paper_platoon.toml"
 EQ4_SUFFIX = "+eq4"
 
 
+def _runs_by_default(cls: type) -> bool:
+    """Whether a controller runs with its default ``Params`` (``circles_rl`` needs a file)."""
+    try:
+        cls.Params()
+    except ValueError:
+        return False
+    return True
+
+
 def default_drivers() -> list[str]:
-    """The human reference, every shipped controller, and each with an optional safety layer."""
-    layered = [k + EQ4_SUFFIX for k, cls in BUILTIN.items()
+    """The human reference, every shipped controller needing no parameter, each also layered.
+
+    ``circles_rl`` needs its checkpoint: name it with ``--controllers`` and ``--set``.
+    """
+    kinds = {k: cls for k, cls in BUILTIN.items() if _runs_by_default(cls)}
+    layered = [k + EQ4_SUFFIX for k, cls in kinds.items()
                if "safety" in {f.name for f in fields(cls.Params)}]  # fmt: skip
-    return [HUMAN, *BUILTIN, *layered]
+    return [HUMAN, *kinds, *layered]
 
 
 def case_scenario(c: SafetyCase, driver: str, overrides: dict | None = None) -> Scenario:

@@ -8,12 +8,14 @@ profile of :func:`speed_profile`), the gap-regulation term :func:`gap_regulation
 controller the coupling runs follows (``Observation`` in, speed commands out); :mod:`.declare`
 declares and checks every parameter (the controllers', the scenario tables', the network
 facts'); :mod:`.registry` resolves ``controller.kind`` to a class, :mod:`.baselines` holds
-Stern et al. (2018)'s reference controllers, and :mod:`.safety` puts eq. (4)'s safety filter on
-any controller's command (the baselines' ``safety = "eq4"``). Every function is vectorised over
-the AVs of a step (arrays of shape ``(n_av,)``).
+Stern et al. (2018)'s reference controllers, :mod:`.circles_rl` the CIRCLES consortium's trained
+RL cruise controller (its stable-baselines3 checkpoint read without PyTorch by :mod:`.sb3`), and
+:mod:`.safety` puts eq. (4)'s safety filter on any controller's command (``safety = "eq4"``).
+Every function is vectorised over the AVs of a step (arrays of shape ``(n_av,)``).
 """
 
 from .baselines import FollowerStopper, PISaturation
+from .circles_rl import CirclesRL, CirclesRLParams
 from .declare import Param, ParamError, check_fields, param
 from .kernels import KERNELS, ProfileVersions, SpeedProfile, desired_speed, speed_profile
 from .law import command_speed, gap_regulation, safety_speed, target_speed, time_gap
@@ -38,6 +40,8 @@ __all__ = [
     "VARIANTS",
     "WINDOW_LENGTH",
     "BaseController",
+    "CirclesRL",
+    "CirclesRLParams",
     "Controller",
     "ControllerParams",
     "FollowerStopper",

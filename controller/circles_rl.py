@@ -30,8 +30,7 @@ virtual leader at ``free_gap`` = 120 m (the training's ``max_headway``, the larg
 trained to hold: larger gaps were penalised) driving at the AV's own speed (relative speed 0:
 nothing is known of it). The observation stays inside what the policy was trained on, and its
 answer is its own gap closing: about +1.2 m/s^2 below 20 m/s, +0.7 at 30 m/s, +0.1 at 40 m/s
-(this checkpoint), bounded by ``v_max`` and the road's speed limit (SUMO caps ``setSpeed`` at
-the lane's limit). The failsafe has nothing to act on there.
+(this checkpoint), up to ``v_max``. The failsafe has nothing to act on there.
 
 Pure numpy, no SUMO. The checkpoint is read once, when the controller is built; a relative
 path is resolved against the scenario file by the coupling (``declare.param(path=True)``).

@@ -7,8 +7,8 @@ little-endian numbers). Each tensor in ``data.pkl`` is the call
 ``torch._utils._rebuild_tensor_v2(storage, offset, size, stride, requires_grad, hooks)``, its
 storage a persistent id ``("storage", torch.FloatStorage, key, location, numel)``.
 
-:func:`load_policy` reads it with the standard library (:mod:`zipfile`, :mod:`pickle`) and
-numpy: a restricted :class:`pickle.Unpickler` resolves exactly three globals (the
+:func:`load_policy` reads it with the standard library (``zipfile``, ``pickle``) and
+numpy: a restricted ``pickle.Unpickler`` resolves exactly three globals (the
 ``OrderedDict``, the tensor rebuild and the float storage types) to local stand-ins that build
 numpy arrays from the ``data/<key>`` entries, and refuses any other class, so a checkpoint
 can never run code. Values become float64. PyTorch (hundreds of MB) is not needed for a

@@ -285,8 +285,9 @@ class Control:
 
     kind: str = param(
         TWO_LAYER,
-        doc="the controller: two_layer (the paper's), follower_stopper, pi_saturation, or a"
-        " class path 'package.module:Class'",
+        doc="the controller: two_layer (the paper's), follower_stopper, pi_saturation,"
+        " circles_rl (a trained RL policy, its checkpoint in params), or a class path"
+        " 'package.module:Class'",
     )
     params: dict = param(
         {},

@@ -16,6 +16,7 @@ from i24sim.controller.protocol import Observation
 from i24sim.coupling.execution.run_folder import COMMANDS, PairFolder
 from i24sim.coupling.loop.controllers import make_controller, resolved_params
 from i24sim.coupling.runner import PairOptions, run_pair
+from i24sim.coupling.safety.harness import default_drivers
 from i24sim.scenarios.schema import controller_params, load_scenario
 
 SCENARIOS = Path(__file__).resolve().parents[2] / "scenarios"
@@ -74,3 +75,9 @@ def test_the_rl_controller_drives_the_paper_platoon_in_sumo(tmp_path, circles_rl
     # instant actuation: SUMO was sent the law's speed (no AEB braking on top)
     assert summary["aeb_activations"] == 0
     np.testing.assert_allclose(commands.v_cmd, commands.v_law, atol=1e-9)
+
+
+def test_the_safety_study_leaves_it_out_by_default():
+    drivers = default_drivers()
+    assert "circles_rl" not in drivers and "circles_rl+eq4" not in drivers
+    assert {"follower_stopper+eq4", "pi_saturation+eq4", "two_layer"} <= set(drivers)

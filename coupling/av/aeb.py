@@ -39,6 +39,7 @@ from i24sim.scenarios.schema import AV
 #: gap [m], the AV's speed, the sensed leader speed [m/s] and acceleration [m/s^2], and the
 #: required deceleration that triggered it [m/s^2].
 EVENT_COLUMNS = ("time", "av", "leader", "gap", "v", "v_l", "a_l", "a_req")
+_FMAX = np.finfo(float).max
 
 
 def required_decel(
@@ -67,7 +68,9 @@ def required_decel(
     """
     s, v, v_l, a_l = (np.asarray(x, dtype=float) for x in (s, v, v_l, a_l))
     d = s - margin
-    b = np.maximum(-np.nan_to_num(a_l, nan=0.0), 0.0)
+    # = max(-nan_to_num(a_l, nan=0), 0) (NaN -> 0, +-inf -> +-max float), without its overhead
+    a_l = np.clip(np.where(np.isnan(a_l), 0.0, a_l), -_FMAX, _FMAX)
+    b = np.maximum(-a_l, 0.0)
     w = v - v_l
     with np.errstate(divide="ignore", invalid="ignore"):
         moving = np.where(w > 0.0, b + w * w / (2.0 * d), 0.0)  # closest approach, leader moving

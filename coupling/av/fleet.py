@@ -159,48 +159,54 @@ class AVFleet:
         made to the leader's speed); only for a new leader is ``getAcceleration`` asked.
         """
         get_lane, get_pos, get_speed, get_leader, get_accel = self._getters()
-        n = len(self.ids)
-        x = np.empty(n)
-        v = np.empty(n)
-        s = np.full(n, np.inf)
-        v_l = np.full(n, np.nan)
-        a_l = np.full(n, np.nan)
-        leaders = [""] * n
-        must_change = np.zeros(n, bool)
+        # per-AV values in Python lists, one array each at the end (cheaper than item writes)
+        x: list[float] = []
+        v: list[float] = []
+        s: list[float] = []
+        v_l: list[float] = []
+        a_l: list[float] = []
+        leaders: list[str] = []
+        must_change: list[bool] = []
         last = self._last_leader
         lane_info = self._lane_info
         inv_dt = 1.0 / self.dt if self.dt > 0 else 0.0
         min_gap = self.min_gap
         forks = self.forks
-        for i, vid in enumerate(self.ids):
+        inf, nan = np.inf, np.nan
+        for vid in self.ids:
             lane = get_lane(vid)
             info = lane_info[vid].get(lane)
             if info is None:
                 info = self._describe_lane(vid, lane)
             pos = get_pos(vid)
-            x[i] = info[0] + pos
-            must_change[i] = info[1]
-            v[i] = get_speed(vid)
+            x.append(info[0] + pos)
+            must_change.append(info[1])
+            v.append(get_speed(vid))
             lid, dist = get_leader(vid, LEADER_LOOKAHEAD_M) or ("", 0.0)
-            gap = dist + min_gap if lid else np.inf
+            gap = dist + min_gap if lid else inf
             if lane in forks:
                 lid, gap = self._fork_leader(vid, lane, pos, lid, gap)
             prev = last.get(vid)
+            leaders.append(lid)
             if lid:
-                leaders[i] = lid
-                s[i] = gap
-                speed = v_l[i] = get_speed(lid)
+                s.append(gap)
+                speed = get_speed(lid)
+                v_l.append(speed)
                 if prev is not None and prev[0] == lid and inv_dt:
-                    a_l[i] = (speed - prev[2]) * inv_dt
+                    a_l.append((speed - prev[2]) * inv_dt)
                 else:
-                    a_l[i] = get_accel(lid)
+                    a_l.append(get_accel(lid))
             else:
-                speed = np.inf
+                speed = inf
+                s.append(inf)
+                v_l.append(nan)
+                a_l.append(nan)
             last[vid] = (lid, gap, speed)
             if prev is not None and prev[0] != lid:
                 self.leader_changes.append((t, vid, prev[0], lid, prev[1], gap))
         slots = np.array(self.slots, dtype=np.int64)
-        return FleetState(list(self.ids), x, v, s, v_l, a_l, leaders, must_change, slots)
+        floats = (np.array(values, dtype=float) for values in (x, v, s, v_l, a_l))
+        return FleetState(list(self.ids), *floats, leaders, np.array(must_change, bool), slots)
 
     def _getters(self) -> tuple:
         """The five per-AV getters, bound once (libsumo's compiled functions when available).

@@ -84,9 +84,11 @@ class LeaderSensor:
                 "leader": ((depth,), np.int64, 0),
                 "last_leader": ((), np.int64, -1),
                 "count": ((), np.int64, 0),  # samples in the leader-speed history
-                "hist": ((size,), float, 0.0),
             }
         )
+        # leader-speed history, time-major (column = AV slot): every sample is written twice,
+        # rows c and c + size, so the newest-first window is one slice (see _window)
+        self._hist = np.zeros((2 * size, self._slots.capacity))
         self._weights = slope_weights(size, dt) if mode == "authors" else None
 
     @classmethod
@@ -108,6 +110,24 @@ class LeaderSensor:
             code = self._codes[leader] = len(self._names)
             self._names.append(leader)
         return code
+
+    def _window(self, slots: np.ndarray, sample: np.ndarray) -> np.ndarray:
+        """Add this step's leader-speed samples [m/s]; the window, shape ``(n, window + 1)``.
+
+        Column ``j`` of the result is the sample ``j`` steps old. The newest sample goes to row
+        ``c = -step mod size`` and to row ``c + size``, so rows ``c .. c + size - 1`` are the
+        window, newest first. The result is the transpose of a ``(size, n)`` C-ordered take,
+        the memory layout the authors' slope (``einsum``) was always given: its sums stay
+        bit-identical.
+        """
+        size = self.window + 1
+        if self._hist.shape[1] < self._slots.capacity:  # the slot arrays grew
+            grown = np.zeros((2 * size, self._slots.capacity))
+            grown[:, : self._hist.shape[1]] = self._hist
+            self._hist = grown
+        row = -self._step % size
+        self._hist[row, slots] = self._hist[row + size, slots] = sample
+        return self._hist[row : row + size].take(slots, axis=1).T
 
     def sense(self, obs: FleetState) -> tuple[np.ndarray, np.ndarray, np.ndarray, list[str]]:
         """Sensed ``(s [m], v_l [m/s], a_l [m/s^2], leader ids)`` of one step's observation."""
@@ -154,20 +174,17 @@ class LeaderSensor:
         # leader-speed history (window + 1 samples), restarted on a new or lost leader
         has = np.isfinite(v_l) & (s != np.inf)
         size = self.window + 1
-        head = self._step % size
         restart = leaders != arr["last_leader"][slots]
         arr["last_leader"][slots] = leaders
         count = np.where(restart, 1, np.minimum(arr["count"][slots] + 1, size))
         count = np.where(has, count, 0)
         arr["count"][slots] = count
-        arr["hist"][slots, head] = np.where(has, v_l, 0.0)
-        hist = arr["hist"][slots]
+        newest_first = self._window(slots, np.where(has, v_l, 0.0))
         if self.mode == "difference":
             age = np.maximum(count - 1, 0)
-            oldest = hist[np.arange(n), (head - age) % size]
+            oldest = newest_first[np.arange(n), age]
             with np.errstate(invalid="ignore", divide="ignore"):
-                est = np.where(age > 0, (hist[:, head] - oldest) / (age * self.dt), 0.0)
+                est = np.where(age > 0, (newest_first[:, 0] - oldest) / (age * self.dt), 0.0)
         else:
-            newest_first = hist[:, (head - np.arange(size)) % size]
             est = np.minimum(0.0, np.einsum("ij,ij->i", self._weights[count], newest_first))
         return s, v_l, np.where(has, est, np.nan), sensed_ids

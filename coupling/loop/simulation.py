@@ -168,11 +168,21 @@ class _Run:
         self.collisions = CollisionRecorder(api, dt)
         self.commands: list[pd.DataFrame] = []
         self.departures: list[tuple[float, tuple[str, ...]]] = []
+        # libsumo's simulationStep wrapper also runs TraCI step listeners, which i24sim never
+        # adds: the compiled step itself saves a Python call per step
+        raw = getattr(api, "_libsumo", None)
+        self.sumo_step = getattr(raw, "simulation_step", None) or api.simulationStep
 
     def step(self, k: int, hooks: Sequence[StepHook], clock: _Clock) -> None:
-        """Step ``k`` (1-based): SUMO's step, then the AVs' bookkeeping, hooks, TSE, control."""
+        """Step ``k`` (1-based): SUMO's step, then the AVs' bookkeeping, hooks, TSE, control.
+
+        A human-driven run (no AVs) skips the fleet, the profile delivery and the control: it
+        only records departures, runs the hooks, feeds the TSE and checks for collisions.
+        """
         api, dt = self.api, self.dt
-        clock.in_sumo(api.simulationStep)
+        t0 = clock.now()
+        self.sumo_step()
+        clock.sumo += clock.now() - t0
         t = k * dt
         departed = api.simulation.getDepartedIDList()
         if departed:
@@ -196,6 +206,9 @@ class _Run:
             occupancy = np.array([area.getLastIntervalOccupancy(d) for d in self.det_ids])
             tse.measure(t, speeds, occupancy)
         snap = tse.publish_due(t)
+        if not self.every:  # no AV, no profile receiver: nothing else to do
+            self.collisions.check(t - dt)
+            return
         state = fleet.observe(t) if fleet.ids else None
         # the observed state's time is t - dt, as FCD labels it
         if pings is not None and pings.due(t - dt):

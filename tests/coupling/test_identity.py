@@ -64,8 +64,8 @@ report = false
 PLATOON = [
     "simulation.horizon_s=90",
     "platoon.leader_seed=4",
-    "av.leader_accel=\"authors\"",
-    "av.aeb=\"on\"",
+    'av.leader_accel="authors"',
+    'av.aeb="on"',
 ]
 
 #: summary.json keys that differ between identical runs (times, paths, the machine).

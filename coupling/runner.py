@@ -17,6 +17,7 @@ from i24sim.coupling.execution.errors import OutputExistsError
 from i24sim.coupling.execution.executor import Job, ProgressView, run_group
 from i24sim.coupling.execution.paths import resolve_path
 from i24sim.coupling.execution.run_folder import RUN_KINDS
+from i24sim.coupling.loop.controllers import check_controller_files
 from i24sim.coupling.sumo.demand import Topology, check_demand
 from i24sim.coupling.sumo.network_files import network_for
 from i24sim.coupling.sumo.platoon import layout_for
@@ -68,7 +69,8 @@ class PairOptions:
 
 
 def validate_for_network(scenario: Scenario) -> None:
-    """Checks that need the network (ramp ids), done before any SUMO process starts."""
+    """Checks that need the network (ramp ids) or files, done before any SUMO process starts."""
+    check_controller_files(scenario)
     if scenario.simulation.kind == "platoon":
         validate_platoon(scenario)
         return

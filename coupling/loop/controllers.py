@@ -3,12 +3,13 @@
 from __future__ import annotations
 
 import dataclasses
+from pathlib import Path
 
 from i24sim.controller.declare import declared
 from i24sim.controller.protocol import Controller
 from i24sim.controller.registry import controller_class
 from i24sim.coupling.execution.paths import resolve_path
-from i24sim.scenarios.schema import Scenario, controller_params
+from i24sim.scenarios.schema import Scenario, ScenarioError, controller_params
 
 
 def resolved_params(scenario: Scenario) -> object:
@@ -27,6 +28,24 @@ def resolved_params(scenario: Scenario) -> object:
         if declared(f).path and isinstance(value := getattr(params, f.name), str) and value
     }
     return dataclasses.replace(params, **paths) if paths else params
+
+
+def check_controller_files(scenario: Scenario) -> None:
+    """Every file path of the controller's ``Params`` exists (before any SUMO process starts).
+
+    Raises:
+        ScenarioError: one line naming ``controller.params.<key>`` and the missing file.
+    """
+    params = resolved_params(scenario)
+    if not dataclasses.is_dataclass(params):
+        return
+    for f in dataclasses.fields(params):
+        value = getattr(params, f.name)
+        if declared(f).path and isinstance(value, str) and value and not Path(value).is_file():
+            raise ScenarioError(
+                f"{scenario.source or 'scenario'}: controller.params.{f.name} = {value}:"
+                " file not found"
+            )
 
 
 def make_controller(scenario: Scenario, dt: float) -> Controller:

@@ -15,9 +15,9 @@ from i24sim.controller.circles_rl import CirclesRL
 from i24sim.controller.protocol import Observation
 from i24sim.coupling.execution.run_folder import COMMANDS, PairFolder
 from i24sim.coupling.loop.controllers import make_controller, resolved_params
-from i24sim.coupling.runner import PairOptions, run_pair
+from i24sim.coupling.runner import PairOptions, run_pair, validate_for_network
 from i24sim.coupling.safety.harness import default_drivers
-from i24sim.scenarios.schema import controller_params, load_scenario
+from i24sim.scenarios.schema import ScenarioError, controller_params, load_scenario
 
 SCENARIOS = Path(__file__).resolve().parents[2] / "scenarios"
 
@@ -47,6 +47,9 @@ def test_a_missing_checkpoint_fails_in_one_line_naming_the_resolved_file(tmp_pat
     with pytest.raises(ValueError) as exc:
         make_controller(scenario, 0.1)
     assert str(exc.value) == f"{tmp_path.resolve() / 'models' / 'rl.zip'}: no such checkpoint file"
+    # and before any SUMO process starts: a one-line scenario error naming the key
+    with pytest.raises(ScenarioError, match=r"controller.params.checkpoint = .*rl.zip: file not"):
+        validate_for_network(scenario)
 
 
 @pytest.mark.sumo

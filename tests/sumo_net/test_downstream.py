@@ -11,6 +11,7 @@ from i24sim.sumo_net.errors import NetSourceError
 from i24sim.sumo_net.facts import load_facts
 from i24sim.sumo_net.info import beyond_edges, read_net, summarize
 from i24sim.sumo_net.paths import BOTTLENECK_NET
+from i24sim.tools.cli import main
 
 
 def test_the_corridor_table_has_the_sources_edges_and_ramps():
@@ -77,3 +78,11 @@ def test_the_corridor_ramps_lie_beyond_the_stretch_in_driving_order():
     ]  # fmt: skip
     inside = [r.id for r in ramps if r.x <= coord.length]
     assert inside == [r.id for r in summarize(default_coordinate()).ramps]
+
+
+def test_net_info_and_plot_know_the_corridor(tmp_path, capsys):
+    assert main(["net", "info", "--net", str(BOTTLENECK_NET)]) == 0
+    assert "x56_on" in capsys.readouterr().out
+    out = tmp_path / "net.png"
+    assert main(["net", "plot", "--net", str(BOTTLENECK_NET), "--out", str(out)]) == 0
+    assert out.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"

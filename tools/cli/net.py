@@ -112,12 +112,17 @@ def _plot(args: argparse.Namespace) -> int:
     coord = _coordinate(args.net)
     summary = summarize(coord)
     fig, ax = plt.subplots(figsize=(9, 9))
-    colours = {"mainline": "0.25", "ramp": "tab:blue"}
-    for _lane, role, lonlat in lonlat_shapes(coord.net_path):
+    colours = {"mainline": "0.25", "ramp": "tab:blue", "boundary": "0.6", "downstream": "0.6"}
+    shapes = lonlat_shapes(coord.net_path)
+    for _lane, role, lonlat in shapes:
         if role in colours:
             ax.plot(lonlat[:, 0], lonlat[:, 1], color=colours[role], lw=0.6)
+    gores = {lane.rsplit("_", 1)[0]: lonlat for lane, role, lonlat in shapes if role == "ramp"}
     for ramp in summary.ramps:
-        lon, lat = lonlat_of_x(coord, ramp.x)
+        if ramp.x <= coord.length:
+            lon, lat = lonlat_of_x(coord, ramp.x)
+        else:  # beyond the stretch (the bottleneck net's corridor): the ramp's gore end
+            lon, lat = gores[ramp.id][0 if ramp.kind == "off" else -1]
         ax.plot(lon, lat, "o", color="tab:red" if ramp.kind == "off" else "tab:green", ms=5)
         dx = 0.004 if ramp.kind == "off" else -0.004
         ax.annotate(

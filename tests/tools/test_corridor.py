@@ -19,7 +19,7 @@ BEYOND = [
 
 def _run(tmp_path, beyond, rows) -> str:
     folder = tmp_path / "run"
-    folder.mkdir()
+    folder.mkdir(parents=True)
     (folder / "mainline.json").write_text(json.dumps({"net": "none", "beyond": beyond}))
     frame = pd.DataFrame(rows, columns=["timestep_time", "vehicle_speed", "vehicle_lane"])
     frame.to_parquet(folder / "fcd.parquet", index=False)
@@ -40,8 +40,10 @@ def _rows(ds2_slow_from: float) -> list[tuple[float, float, str]]:
 def test_speeds_breakdown_and_radar_speed(tmp_path):
     c = corridor_speeds(_run(tmp_path, BEYOND, _rows(math.inf)), warmup_s=300.0)
     assert list(c.speeds.columns) == ["ds2", "ds3", "ds5"]
-    assert c.speeds.index[0] == 300.0 and len(c.speeds) == 5  # warm-up windows dropped
+    assert c.speeds.index[0] == 0.0 and len(c.speeds) == 6  # the warm-up's windows too
     assert c.first_breakdown == ("ds5", 600.0)
+    late = corridor_speeds(_run(tmp_path / "late", BEYOND, _rows(math.inf)), warmup_s=900.0)
+    assert late.first_breakdown == ("ds5", 600.0)  # formed in the warm-up: still its time
     # ds2 and ds3 start within MM 56.0-56.8; their mean (28 + 9) / 2 is never below 15 m/s
     assert math.isnan(c.radar_speed_ms)
     (tmp_path / "b").mkdir()

@@ -41,9 +41,11 @@ class CorridorSpeeds:
         speeds: 5-min windows (index: window start [s]) x edges in driving order [m/s].
         mm: each edge's source mile marker [mi] (NaN: none).
         first_breakdown: ``(edge, window start [s])`` of the first 5-min mean below
-            :data:`~.traffic.BREAKDOWN_SPEED_MS` after the warm-up (None: none).
-        radar_speed_ms: median over the congested windows of the mean speed on the edges in
-            :data:`RADAR_MM` [m/s] (NaN: no corridor or no congested window).
+            :data:`~.traffic.BREAKDOWN_SPEED_MS`, warm-up included (the queue forms in it;
+            None: none).
+        radar_speed_ms: median over the congested windows after the warm-up of the mean
+            speed on the edges in :data:`RADAR_MM` [m/s] (NaN: no corridor or no congested
+            window).
     """
 
     speeds: pd.DataFrame
@@ -63,7 +65,7 @@ def _beyond_of_net(net: Path) -> list[dict]:
 
 
 def corridor_speeds(folder: Path, warmup_s: float = 0.0) -> CorridorSpeeds:
-    """The corridor table of one run folder (``warmup_s`` [s]: windows before it are dropped)."""
+    """The corridor table of one run folder (``warmup_s`` [s]: where the radar speed starts)."""
     run = RunFolder(folder)
     mainline = run.json(MAINLINE)
     beyond = mainline["beyond"] if "beyond" in mainline else _beyond_of_net(Path(mainline["net"]))
@@ -85,7 +87,6 @@ def corridor_speeds(folder: Path, warmup_s: float = 0.0) -> CorridorSpeeds:
         "edge": np.append(edge_of, None)[codes][on],
         "speed": table.column("vehicle_speed").to_numpy()[on],
     })  # fmt: skip
-    frame = frame[frame["window"] >= warmup_s]
     if frame.empty:
         return empty
     speeds = frame.groupby(["window", "edge"])["speed"].mean().unstack().reindex(columns=edges)
@@ -98,6 +99,6 @@ def corridor_speeds(folder: Path, warmup_s: float = 0.0) -> CorridorSpeeds:
         first = (edge, float(speeds.index[row]))
     radar = [e for e in edges if RADAR_MM[0] <= mm[e] <= RADAR_MM[1]]
     at_radar = speeds[radar].mean(axis=1) if radar else pd.Series(dtype=float)
-    congested = at_radar[at_radar < BREAKDOWN_SPEED_MS]
+    congested = at_radar[(at_radar < BREAKDOWN_SPEED_MS) & (at_radar.index >= warmup_s)]
     return CorridorSpeeds(speeds, mm, first,
                           float(congested.median()) if len(congested) else math.nan)  # fmt: skip

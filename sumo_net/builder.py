@@ -391,27 +391,7 @@ def _corridor_ramp(
     lateral = lanes * facts.lane_width_m + RAMP_LATERAL_M * (frac if ramp.kind == "off"
                                                              else frac[::-1]) ** 1.5  # fmt: skip
     shape = gore_xy + np.outer(along, u) + np.outer(lateral, right)
-    far = f"{ramp.id}_end" if ramp.kind == "off" else f"{ramp.id}_start"
-    node = NodeSpec(far, tuple(shape[-1] if ramp.kind == "off" else shape[0]))
-    shape = np.vstack([gore_xy, shape]) if ramp.kind == "off" else np.vstack([shape, gore_xy])
-    edge = EdgeSpec(
-        id=ramp.id,
-        from_node=gore if ramp.kind == "off" else far,
-        to_node=far if ramp.kind == "off" else gore,
-        lanes=1,
-        speed=corridor.ramp_speed_ms,
-        shape=shape,
-        name=f"Exit {ramp.exit} {ramp.road} ({ramp.kind}-ramp)",
-        priority=PRIORITY_RAMP,
-        params={
-            "i24sim.role": "ramp",
-            "i24sim.kind": ramp.kind,
-            "i24sim.exit": ramp.exit,
-            "i24sim.road": ramp.road,
-            "i24sim.mm": f"{mm:.3f}",
-        },  # fmt: skip
-    )
-    return node, edge
+    return _ramp_spec(ramp, mm, corridor.ramp_speed_ms, shape, gore_xy, gore)
 
 
 def _ramp_edge(border: _Border, ramp: Ramp, gore: str) -> tuple[NodeSpec, EdgeSpec]:
@@ -421,16 +401,32 @@ def _ramp_edge(border: _Border, ramp: Ramp, gore: str) -> tuple[NodeSpec, EdgeSp
     frac = d / ramp.length_m if ramp.kind == "off" else 1.0 - d / ramp.length_m
     lateral = border.facts.through_lanes * border.facts.lane_width_m + RAMP_LATERAL_M * frac**1.5
     shape = border.at(xs) + border.right_normal(xs) * lateral[:, None]
+    return _ramp_spec(ramp, ramp.mm, ramp.speed_ms, shape, border.at(ramp.x), gore)
+
+
+def _ramp_spec(
+    ramp: Ramp | CorridorRamp,
+    mm: float,
+    speed: float,
+    shape: np.ndarray,
+    gore_xy: np.ndarray,
+    gore: str,
+) -> tuple[NodeSpec, EdgeSpec]:
+    """A ramp's far node and edge from its shape, its mile marker ``mm`` [mi] and ``speed`` [m/s].
+
+    ``shape`` runs from the gore to the far end (off-ramp) or from the far end to the gore
+    (on-ramp), without the gore point ``gore_xy``.
+    """
     far = f"{ramp.id}_end" if ramp.kind == "off" else f"{ramp.id}_start"
     node = NodeSpec(far, tuple(shape[-1] if ramp.kind == "off" else shape[0]))
-    at_gore = border.at(ramp.x)
-    shape = np.vstack([at_gore, shape]) if ramp.kind == "off" else np.vstack([shape, at_gore])
+    gore_xy = np.reshape(gore_xy, (1, 2))
+    shape = np.vstack([gore_xy, shape]) if ramp.kind == "off" else np.vstack([shape, gore_xy])
     edge = EdgeSpec(
         id=ramp.id,
         from_node=gore if ramp.kind == "off" else far,
         to_node=far if ramp.kind == "off" else gore,
         lanes=1,
-        speed=ramp.speed_ms,
+        speed=speed,
         shape=shape,
         name=f"Exit {ramp.exit} {ramp.road} ({ramp.kind}-ramp)",
         priority=PRIORITY_RAMP,
@@ -439,7 +435,7 @@ def _ramp_edge(border: _Border, ramp: Ramp, gore: str) -> tuple[NodeSpec, EdgeSp
             "i24sim.kind": ramp.kind,
             "i24sim.exit": ramp.exit,
             "i24sim.road": ramp.road,
-            "i24sim.mm": f"{ramp.mm:.3f}",
+            "i24sim.mm": f"{mm:.3f}",
         },
     )
     return node, edge

@@ -106,6 +106,15 @@ class SnapshotRecorder:
         self.extra_columns = extra_columns
         self.records: list[pd.DataFrame] = []
         self.current: Snapshot | None = None
+        self._pending: deque[Snapshot] = deque()  # queued, by publication time
+
+    def publish_due(self, t: float) -> Snapshot | None:
+        """The newest queued snapshot published by ``t`` [s], if one was (each one recorded)."""
+        newest = None
+        while self._pending and self._pending[0].published_at <= t + 1e-6:
+            newest = self._pending.popleft()
+            self.record(newest)
+        return newest
 
     def record(self, snap: Snapshot, **extra: np.ndarray) -> None:
         """Keep one published snapshot (and make it the current one)."""
@@ -140,7 +149,6 @@ class TSEFeed(SnapshotRecorder):
         self.layout = layout
         self.knobs = knobs
         self.rng = np.random.default_rng(seed)
-        self._pending: deque[Snapshot] = deque()
         self.next_measure = knobs.period_s
 
     @property
@@ -158,11 +166,3 @@ class TSEFeed(SnapshotRecorder):
         speed = apply_realism(self.layout.segment_speeds(det_speed, det_occupancy), self.knobs,
                               self.rng)  # fmt: skip
         self._pending.append(Snapshot(t + self.knobs.delay_s, t, speed))
-
-    def publish_due(self, t: float) -> Snapshot | None:
-        """The newest snapshot that became available by ``t`` [s], if one did."""
-        newest = None
-        while self._pending and self._pending[0].published_at <= t + 1e-6:
-            newest = self._pending.popleft()
-            self.record(newest)
-        return newest

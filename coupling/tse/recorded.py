@@ -161,11 +161,3 @@ class RecordedTSEFeed(SnapshotRecorder):
 
     def measure(self, t: float, det_speed: np.ndarray, det_occupancy: np.ndarray) -> None:
         """Not used (the speeds come from the record)."""
-
-    def publish_due(self, t: float) -> Snapshot | None:
-        """The newest recorded snapshot published by ``t`` [s], if one was."""
-        newest = None
-        while self._pending and self._pending[0].published_at <= t + 1e-6:
-            newest = self._pending.popleft()
-            self.record(newest)
-        return newest

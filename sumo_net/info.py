@@ -171,6 +171,23 @@ def beyond_edges(coord: MainlineCoordinate) -> tuple[tuple[str, ...], tuple[floa
         x += edge.getLength()
 
 
+def beyond_table(coord: MainlineCoordinate) -> list[dict]:
+    """:func:`beyond_edges` with each edge's length [m], lanes and source mile marker [mi].
+
+    One dict per edge (``edge``, ``x_start``, ``length_m``, ``lanes``, ``mm``: None where the
+    edge has none, as the boundary edge): what a run folder's ``mainline.json`` lists as
+    ``beyond``.
+    """
+    net = read_net(coord.net_path)
+    out = []
+    for edge_id, x in zip(*beyond_edges(coord), strict=True):
+        edge = net.getEdge(edge_id)
+        mm = edge.getParam("i24sim.mm_from")
+        out.append({"edge": edge_id, "x_start": x, "length_m": edge.getLength(),
+                    "lanes": edge.getLaneNumber(), "mm": float(mm) if mm else None})  # fmt: skip
+    return out
+
+
 @cache
 def read_net(net_path: Path) -> sumolib.net.Net:
     """The sumolib network of a file (cached per path)."""

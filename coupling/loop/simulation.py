@@ -50,7 +50,7 @@ from i24sim.coupling.tse.files import make_tse_feed
 from i24sim.coupling.tse.planner import Delivery, Pings, Profile, SpeedPlanner, planner_rngs
 from i24sim.scenarios.schema import Scenario
 from i24sim.sumo_net.binaries import version as sumo_version
-from i24sim.sumo_net.info import beyond_edges, read_net
+from i24sim.sumo_net.info import beyond_table
 
 __all__ = ["AVTrace", "RunError", "RunOptions", "StepHook", "av_interval", "run_simulation"]
 
@@ -460,19 +460,6 @@ def _median(values: pd.Series) -> float | None:
     return round(float(finite.median()), 3) if len(finite) else None
 
 
-def _beyond(coord) -> list[dict]:
-    """The edges after the stretch: id, start x [m], length [m], lanes, source mile marker."""
-    net = read_net(coord.net_path)
-    ids, starts = beyond_edges(coord)
-    out = []
-    for edge_id, x in zip(ids, starts, strict=True):
-        edge = net.getEdge(edge_id)
-        mm = edge.getParam("i24sim.mm_from")
-        out.append({"edge": edge_id, "x_start": x, "length_m": edge.getLength(),
-                    "lanes": edge.getLaneNumber(), "mm": float(mm) if mm else None})  # fmt: skip
-    return out
-
-
 def _write_mainline(path: Path, files: RunFiles) -> None:
     """The mainline coordinate and TSE segments, so outputs can be analysed without the net."""
     coord = files.topology.coord
@@ -490,7 +477,7 @@ def _write_mainline(path: Path, files: RunFiles) -> None:
                     "x_center": lay.x_center.tolist(),
                 },
                 "ramps": [r.__dict__ for r in files.topology.ramps],
-                "beyond": _beyond(coord),
+                "beyond": beyond_table(coord),
             },
             indent=1,
         )

@@ -16,7 +16,7 @@ import numpy as np
 
 from i24sim.scenarios.schema import Demand, ScenarioError
 from i24sim.sumo_net.coordinate import MainlineCoordinate
-from i24sim.sumo_net.info import RampInfo, beyond_edges, read_net
+from i24sim.sumo_net.info import RampInfo, beyond_table, read_net
 
 
 @dataclass(frozen=True)
@@ -90,12 +90,10 @@ class Topology:
         corridor with its own ramps) are one chain; leaving at the end drives all of it.
         """
         ramps = {r.id: r for r in self.ramps}
-        beyond, beyond_x = beyond_edges(self.coord)
-        edges = (*self.coord.edges, *beyond)
-        starts = np.concatenate([self.coord.edge_start, beyond_x])
-        lengths = np.concatenate([self.coord.edge_length,
-                                  [read_net(self.coord.net_path).getEdge(e).getLength()
-                                   for e in beyond]])  # fmt: skip
+        beyond = beyond_table(self.coord)
+        edges = (*self.coord.edges, *(b["edge"] for b in beyond))
+        starts = np.concatenate([self.coord.edge_start, [b["x_start"] for b in beyond]])
+        lengths = np.concatenate([self.coord.edge_length, [b["length_m"] for b in beyond]])
         x_in = ramps[entry].x if entry in ramps else 0.0
         x_out = ramps[exit_].x if exit_ in ramps else np.inf
         chain = [e for e, a, n in zip(edges, starts, lengths, strict=True)

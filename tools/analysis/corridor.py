@@ -23,7 +23,7 @@ import pyarrow.parquet as pq
 
 from i24sim.coupling.execution.run_folder import FCD, MAINLINE, RunFolder
 from i24sim.sumo_net.coordinate import MainlineCoordinate
-from i24sim.sumo_net.info import beyond_edges, read_net
+from i24sim.sumo_net.info import beyond_table
 
 from .traffic import BREAKDOWN_SPEED_MS, WINDOW_S
 
@@ -56,12 +56,7 @@ class CorridorSpeeds:
 
 def _beyond_of_net(net: Path) -> list[dict]:
     """``mainline.json``'s ``beyond`` for a run folder written before it had one."""
-    if not net.is_file():
-        return []
-    coord = MainlineCoordinate.from_net(net)
-    graph = read_net(net)
-    return [{"edge": e, "mm": float(graph.getEdge(e).getParam("i24sim.mm_from") or "nan")}
-            for e in beyond_edges(coord)[0]]  # fmt: skip
+    return beyond_table(MainlineCoordinate.from_net(net)) if net.is_file() else []
 
 
 def corridor_speeds(folder: Path, warmup_s: float = 0.0) -> CorridorSpeeds:

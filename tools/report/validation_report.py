@@ -138,6 +138,12 @@ def write_waves_figure(checked: FolderValidation, figures: Path) -> Path | None:
     return plot_wave_cdfs(sets, path, title=f"{checked.scenario.name}: 15-mph wave encounters")
 
 
+def _step_cdf(ax, values: np.ndarray, **style) -> None:
+    """The empirical CDF of ``values`` on ``ax`` as a step line (``style``: matplotlib's)."""
+    values = np.sort(values)
+    ax.step(values, np.arange(1, values.size + 1) / values.size, where="post", **style)
+
+
 def plot_wave_cdfs(sets: dict, out: Path, title: str = "") -> Path:
     """CDFs of the time between fronts and of the time below 15 mph, one curve per set.
 
@@ -156,11 +162,10 @@ def plot_wave_cdfs(sets: dict, out: Path, title: str = "") -> Path:
               ("below_s", "time below 15 mph per encounter [s]"))  # fmt: skip
     for ax, (what, xlabel) in zip(axes, panels, strict=True):
         for label, stats in sets.items():
-            values = np.sort(getattr(stats, what))
+            values = getattr(stats, what)
             if values.size:
-                cdf = np.arange(1, values.size + 1) / values.size
-                ax.step(values, cdf, where="post", label=f"{label} (median {np.median(values):.0f},"
-                        f" n = {values.size:,})")  # fmt: skip
+                _step_cdf(ax, values, label=f"{label} (median {np.median(values):.0f},"
+                          f" n = {values.size:,})")  # fmt: skip
         ax.set_xlim(0, 300)
         ax.set_xlabel(xlabel)
         ax.set_ylabel("CDF")
@@ -303,11 +308,9 @@ def plot_drives(sim: list[Drive], real: list[Drive], out: Path, title: str = "")
     axes[1, 0].set_xlabel("distance [km]")
     for ax, what, unit in ((axes[0, 1], "v", "speed [m/s]"), (axes[1, 1], "a", "acc. [m/s^2]")):
         for label, drives in sets.items():
-            values = np.sort(pooled(drives, what))
+            values = pooled(drives, what)
             if values.size:
-                cdf = np.arange(1, values.size + 1) / values.size
-                ax.step(values, cdf, where="post", color=colours[label],
-                        label=f"{label} (n = {values.size})")  # fmt: skip
+                _step_cdf(ax, values, color=colours[label], label=f"{label} (n = {values.size})")
         ax.set_xlabel(unit)
         ax.set_ylabel("CDF")
         ax.grid(alpha=0.3)

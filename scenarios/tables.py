@@ -64,6 +64,12 @@ class Simulation:
     time_to_teleport_s: float = param(
         300.0, lo=-1.0, hi=3600.0, unit="s", doc="SUMO --time-to-teleport (-1 disables teleports)"
     )
+    position_update: str = param(
+        "euler",
+        choices=("euler", "ballistic"),
+        doc="SUMO's position update (--step-method.ballistic): euler x += v' dt (SUMO's"
+        " default); ballistic x += (v + v') dt / 2 (the CIRCLES simulator's)",
+    )
     gui: bool = param(False, doc="watch in sumo-gui over TraCI (slow)")
     kind: str = param(
         "network",
@@ -591,6 +597,7 @@ _ADDED_KEYS: dict[tuple[str, str], Any] = {
     ("controller", "kind"): "two_layer",
     ("controller", "params"): {},
     ("simulation", "kind"): "network",
+    ("simulation", "position_update"): "euler",
     ("tse", "feed"): "detectors",
     ("tse", "segments_file"): "",
     ("tse", "run"): "",

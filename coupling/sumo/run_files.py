@@ -139,7 +139,7 @@ FCD_ATTRIBUTES = "id,type,speed,acceleration,lane,pos,x,y,odometer"
 
 
 def timing_options(scenario: Scenario, end_s: float) -> dict[str, str]:
-    """SUMO options of a run's time and randomness: from 0 to ``end_s`` [s], as ``[simulation]``.
+    """SUMO options of a run's time, position update and randomness: 0 to ``end_s`` [s].
 
     Args:
         scenario: the scenario (step length, teleport time and seed).
@@ -152,6 +152,7 @@ def timing_options(scenario: Scenario, end_s: float) -> dict[str, str]:
         "step-length": f"{sim.step_s:g}",
         "seed": str(scenario.seed),
         "time-to-teleport": f"{sim.time_to_teleport_s:g}",
+        **({"step-method.ballistic": "true"} if sim.position_update == "ballistic" else {}),
     }
 
 

@@ -203,3 +203,23 @@ def test_vehicles_that_cut_in_and_out_within_a_step_are_handled(tmp_path):
     removed = set(events.loc[events.event == "cut_out", "vehicle"])
     assert inserted & removed  # some vehicles cut in and were removed again
     assert _summary(run / "baseline")["noise_samples"] > 0
+
+
+@pytest.mark.parametrize("update", ["euler", "ballistic"])
+def test_position_update_is_the_one_the_scenario_names(tmp_path, update):
+    """``simulation.position_update``: Euler ``x += v' dt``, ballistic ``x += (v + v') dt / 2``."""
+    scenario = load_scenario(
+        "paper_platoon.toml",
+        ["simulation.horizon_s=40", 'drivers.noise="none"', "platoon.followers=20",
+         "platoon.leader_seed=4", 'platoon.initial_gap="time_gap"',
+         f'simulation.position_update="{update}"'],
+    )  # fmt: skip  (2-s gaps: the followers close up at about 1 m/s^2)
+    run = run_pair(scenario, tmp_path / "run", PairOptions(jobs=1, kinds=("baseline",)))
+    ids, speed, pos, _ = _wide(run / "baseline")
+    moved = np.diff(pos[:, 1:], axis=0)  # followers, per step [m]
+    euler = speed[1:, 1:] * DT
+    ballistic = 0.5 * (speed[:-1, 1:] + speed[1:, 1:]) * DT
+    expected, other = (euler, ballistic) if update == "euler" else (ballistic, euler)
+    assert np.abs(moved - expected).max() < 5e-4  # float32 FCD positions
+    assert np.abs(moved - other).max() > 3e-3  # dt^2 a / 2 apart where they accelerate
+    assert _summary(run / "baseline")["collisions"] == 0

@@ -92,3 +92,16 @@ def test_grade_hook():
 def test_unknown_model_name():
     with pytest.raises(ValueError, match="must be one of: paper, authors"):
         fuel_rate(1.0, 0.0, "nope")
+
+
+def test_the_clear_rav4_fit_by_name_hand_values():
+    # clear-reasoning/CLEAR RAV4_2019_COEFFS, written out again: v = 20 m/s, a = 0.5 m/s^2
+    c0, c1, c3 = 0.2451048741649357, 0.0038917402957447927, 3.300502213720286e-05
+    p0, p1 = 0.014702037699569862, 0.05120281741913924
+    p2, q1 = 0.0018737840688257043, 0.018538661491841867
+    v, a = 20.0, 0.5
+    f = c0 + c1 * v + c3 * v**3 + p0 * a + p1 * a * v + p2 * a * v * v + q1 * a * a * v
+    assert fuel_rate(v, a, "clear_rav4") == pytest.approx(f, rel=1e-12)
+    # braking hard: the floor beta0 = 0.194 g/s, 15 times Table IV's
+    assert fuel_rate(20.0, -3.0, "clear_rav4") == pytest.approx(0.19446296304000468)
+    assert "clear_rav4" in energy.FUEL_MODELS

@@ -16,6 +16,9 @@ Two variants are provided:
 * :data:`AUTHORS` -- the authors' code variant: the floor ``beta`` applies only below
   5.98 m/s; above it the engine cuts fuel and the floor is 0.
 
+and, for comparisons with the CIRCLES consortium's simulators, :data:`CLEAR_RAV4`, their own
+fit of a 2019 RAV4 in the same polynomial form (other coefficients; docs/platoon.md).
+
 Road grade: the paper's fit has grade 0 and so does :data:`PAPER`. A :class:`FuelModel` may
 carry a ``grade_term(v, a, grade) -> [g/s]`` callable, added to ``f`` before the floor; it is
 the hook for a fit with a grade term (``grade`` is the road grade as rise over run).
@@ -37,6 +40,7 @@ __all__ = [
     "C1",
     "C2",
     "C3",
+    "CLEAR_RAV4",
     "FUEL_MODELS",
     "GAL_PER_HOUR_PER_GRAM_PER_SECOND",
     "GRAMS_PER_GALLON",
@@ -191,7 +195,17 @@ PAPER = FuelModel(name="paper")
 AUTHORS = FuelModel(name="authors", fuel_cut_speed=AUTHORS_FUEL_CUT_SPEED)
 """The authors' code variant: floor ``beta`` below 5.98 m/s, fuel cut (floor 0) above."""
 
-FUEL_MODELS: dict[str, FuelModel] = {"paper": PAPER, "authors": AUTHORS}
+CLEAR_RAV4 = FuelModel(
+    # the RAV4_2019_COEFFS of the clear-reasoning/CLEAR repository (the CIRCLES consortium's
+    # polynomial fit of a 2019 RAV4 to an Autonomie model), "beta0" as the floor
+    name="clear_rav4",
+    c0=0.2451048741649357, c1=0.0038917402957447927, c2=0.0, c3=3.300502213720286e-05,
+    p0=0.014702037699569862, p1=0.05120281741913924, p2=0.0018737840688257043,
+    q0=0.0, q1=0.018538661491841867, beta=0.19446296304000468,
+)
+"""The CIRCLES consortium's RAV4 2019 fit (another fit of the same car; for comparisons only)."""
+
+FUEL_MODELS: dict[str, FuelModel] = {"paper": PAPER, "authors": AUTHORS, "clear_rav4": CLEAR_RAV4}
 """Named fuel models accepted wherever a model name is."""
 
 

@@ -5,6 +5,7 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
+from i24sim.tools.analysis.energy import FUEL_MODELS
 from i24sim.tools.batch.paper_options import TSE_CHOICES, PaperTableOptions
 
 from . import paper
@@ -89,7 +90,24 @@ def register(sub: argparse._SubParsersAction) -> None:
     paper.add_scheduling(ab)
     ab.add_argument("--out", type=Path, default=Path("runs/ablation"), help="output folder")
     ab.set_defaults(func=_platoon_ablation)
+    _register_one_lane(kinds)
     _register_safety(kinds)
+
+
+def _register_one_lane(kinds: argparse._SubParsersAction) -> None:
+    """Add ``study one-lane``."""
+    ol = kinds.add_parser(
+        "one-lane",
+        help="a paper-table's human-driven platoons beside an independent one-lane model",
+        description="""Re-simulates the human-driven platoon of every drive of an `i24sim
+        paper-table` folder without SUMO (numpy; SUMO's Euler update, the ballistic one, the
+        CIRCLES simulator's failsafe, both) and writes one_lane.md and one_lane.csv next to it
+        (or into --out): where two simulators of the same experiment differ.""",
+    )
+    ol.add_argument("paper_table", type=Path, help="a paper-table output folder")
+    ol.add_argument("--fuel-model", default="paper", choices=tuple(FUEL_MODELS))
+    ol.add_argument("--out", type=Path, help="output folder (default: the paper-table folder)")
+    ol.set_defaults(func=_one_lane)
 
 
 def _register_safety(kinds: argparse._SubParsersAction) -> None:
@@ -162,6 +180,14 @@ def _platoon_ablation(args: argparse.Namespace) -> int:
     )  # fmt: skip
     md, csv = run_ablation(spec, options)
     print(f"wrote {md} and {csv}")
+    return 0
+
+
+def _one_lane(args: argparse.Namespace) -> int:
+    from i24sim.tools.report.one_lane import write_one_lane
+
+    md = write_one_lane(args.paper_table, args.out, args.fuel_model)
+    print(md.read_text())
     return 0
 
 

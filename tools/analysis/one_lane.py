@@ -1,0 +1,176 @@
+"""An independent one-lane platoon in numpy: the paper's human-driven experiment without SUMO.
+
+It exists to find where two simulators of the same experiment differ. The platoon is the one of
+``paper_platoon.toml`` (IDM followers of Table I with ``sqrt(dt) N(0, sigma)`` acceleration
+noise, at IDM's equilibrium gap at the leader's first speed, the leader replaying its series
+by Euler steps as our replay does), and three things can be switched one at a time:
+
+* ``update``: ``"euler"`` (``v' = v + a dt``, ``x += v' dt``: SUMO's default) or
+  ``"ballistic"`` (``x += v dt + a dt^2 / 2``: the CIRCLES one-lane simulator's humans);
+* ``failsafe``: the CIRCLES simulator's humans also pass their noisy IDM acceleration through
+  its failsafe (the largest speed from which braking at 3 m/s^2 stops 2.5 m behind a leader
+  that brakes as hard, :func:`controller.circles_rl.failsafe_speed`) and clip it to
+  [-3, 1.5] m/s^2 (the facts of ``nathanlct/trajectory-training-icra``, ``trajectory/env``;
+  the code here is our own).
+
+All followers are updated from the previous step's state (synchronous, as SUMO and that
+simulator, which steps the platoon back to front). Scores use the project's scorer
+(:func:`.score.score_fcd`), so the one-lane numbers compare with Table II's.
+"""
+
+from __future__ import annotations
+
+import json
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+
+from i24sim.controller.circles_rl import failsafe_speed
+from i24sim.coupling.sumo.leader_series import load_circles_csv
+from i24sim.scenarios.schema import Scenario, load_scenario
+
+from .runs import ReportError
+from .score import score_fcd
+
+__all__ = ["VARIANTS", "OneLane", "cross_check", "simulate"]
+
+FAILSAFE_DECEL = 3.0  # [m/s^2] the CIRCLES simulator's max_decel of every vehicle
+FAILSAFE_MARGIN = 2.5  # [m] its failsafe's min_gap
+ACCEL_BOUNDS = (-3.0, 1.5)  # [m/s^2] its vehicles' (max_decel, max_accel)
+
+
+@dataclass(frozen=True)
+class OneLane:
+    """One variant of the one-lane platoon.
+
+    Attributes:
+        update: ``"euler"`` or ``"ballistic"`` position update.
+        failsafe: the CIRCLES failsafe and acceleration clip on every human.
+    """
+
+    update: str = "euler"
+    failsafe: bool = False
+
+    def __post_init__(self) -> None:
+        if self.update not in ("euler", "ballistic"):
+            raise ValueError(f"one-lane update = {self.update!r} (must be euler or ballistic)")
+
+
+#: The variants of the cross-check, SUMO's model first, one factor at a time, then both.
+VARIANTS: dict[str, OneLane] = {
+    "euler (SUMO's)": OneLane(),
+    "ballistic": OneLane(update="ballistic"),
+    "euler + failsafe": OneLane(failsafe=True),
+    "ballistic + failsafe (CIRCLES)": OneLane(update="ballistic", failsafe=True),
+}
+
+
+def simulate(
+    v_leader: np.ndarray, scenario: Scenario, variant: OneLane, seed: int | None = None
+) -> np.ndarray:
+    """Speeds [m/s] of the followers behind a leader series, one row per step.
+
+    Args:
+        v_leader: the leader's speed at every step [m/s] (step ``scenario.simulation.step_s``).
+        scenario: a platoon scenario (its drivers, noise sigma, followers, speed limit, seed).
+        variant: the update and failsafe to use.
+        seed: noise seed (default: the scenario's).
+
+    Returns:
+        ``(steps, followers)`` speeds [m/s], front to back; row 0 is the start.
+    """
+    d, dt = scenario.drivers, scenario.simulation.step_s
+    n, v0 = scenario.platoon.followers, scenario.platoon.speed_limit_ms
+    sigma = float(dict(scenario.drivers.noise_params).get("sigma", 0.0))
+    if d.noise != "acceleration":
+        sigma = 0.0
+    rng = np.random.default_rng(scenario.seed if seed is None else seed)
+    root_ab = 2.0 * np.sqrt(d.accel * d.decel)
+
+    def idm(v: np.ndarray, v_l: np.ndarray, s: np.ndarray) -> np.ndarray:
+        s_star = d.min_gap + np.maximum(0.0, v * d.tau + v * (v - v_l) / root_ab)
+        return d.accel * (1.0 - (v / v0) ** d.delta - (s_star / np.maximum(s, 1e-3)) ** 2)
+
+    u0 = float(v_leader[0])
+    gap0 = (d.min_gap + u0 * d.tau) / np.sqrt(1.0 - (u0 / v0) ** d.delta)  # IDM equilibrium
+    x = -np.arange(1, n + 1) * (gap0 + d.length)  # fronts [m], the leader's at 0
+    v = np.full(n, u0)
+    x_l = 0.0
+    speeds = np.empty((len(v_leader), n))
+    speeds[0] = v
+    for k in range(1, len(v_leader)):
+        lead_x = np.concatenate(([x_l], x[:-1]))
+        lead_v = np.concatenate(([v_leader[k - 1]], v[:-1]))
+        s = lead_x - x - d.length
+        a = idm(v, lead_v, s) + np.sqrt(dt) * rng.normal(0.0, sigma, n)
+        if variant.failsafe:
+            v_safe = failsafe_speed(s, lead_v, dt, FAILSAFE_DECEL, FAILSAFE_MARGIN)
+            a = np.where(v + a * dt > v_safe, np.clip((v_safe - v) / dt, *ACCEL_BOUNDS), a)
+            a = np.clip(a, *ACCEL_BOUNDS)
+        v_new = np.maximum(v + a * dt, 0.0)
+        if variant.update == "ballistic":
+            x = x + np.maximum(0.5 * (v + v_new) * dt, 0.0)
+        else:
+            x = x + v_new * dt
+        x_l += float(v_leader[k]) * dt
+        v = v_new
+        speeds[k] = v
+    return speeds
+
+
+def _fcd(speeds: np.ndarray, dt: float) -> pd.DataFrame:
+    """The speeds as an FCD frame the scorer reads (type ``human``, odometer by Euler)."""
+    steps, n = speeds.shape
+    odometer = np.cumsum(np.vstack([np.zeros((1, n)), speeds[1:] * dt]), axis=0)
+    return pd.DataFrame({
+        "time": np.repeat(np.arange(steps) * dt, n),
+        "id": np.tile([f"f{i + 1:03d}" for i in range(n)], steps),
+        "type": "human",
+        "speed": speeds.ravel(),
+        "odometer": odometer.ravel(),
+    })  # fmt: skip
+
+
+def _mpg(fcd: str | Path | pd.DataFrame, fuel: str) -> float:
+    """Mean per-vehicle MPG of the humans (Table II's "MPG (total)" of a human-driven run)."""
+    return float(score_fcd(fcd, fuel=fuel, types="human", gaps=False).groups["all"].mpg_mean)
+
+
+def cross_check(
+    paper_table: Path, variants: dict[str, OneLane] | None = None, fuel: str = "paper"
+) -> pd.DataFrame:
+    """The one-lane platoon behind every drive of a ``paper-table`` folder, beside SUMO's.
+
+    Args:
+        paper_table: a folder written by ``i24sim paper-table`` (its ``paper_table.json``
+            names the drives, the scenario and each human-driven run).
+        variants: name -> variant (default :data:`VARIANTS`).
+        fuel: fuel model name.
+
+    Raises:
+        ReportError: the folder has no ``paper_table.json``.
+
+    Returns:
+        One row per drive: ``drive``, ``congestion``, ``sumo`` (MPG of the SUMO human-driven
+        run's humans) and per variant its MPG and ``<name> [%]`` against SUMO.
+    """
+    path = Path(paper_table) / "paper_table.json"
+    if not path.is_file():
+        raise ReportError(f"{path}: not found (give a folder written by i24sim paper-table)")
+    meta = json.loads(path.read_text())
+    scenario = load_scenario(meta["scenario"])
+    dt = scenario.simulation.step_s
+    rows = []
+    for drive in meta["trajectories"]:
+        sumo = _mpg(Path(drive["baseline_run"]) / "fcd.parquet", fuel)
+        row: dict[str, object] = {"drive": drive["name"], "congestion": drive["congestion"],
+                                  "sumo": sumo}  # fmt: skip
+        _, v_leader = load_circles_csv(drive["leader"], dt)
+        for name, variant in (variants or VARIANTS).items():
+            mpg = _mpg(_fcd(simulate(v_leader, scenario, variant), dt), fuel)
+            row[name] = mpg
+            row[f"{name} [%]"] = 100.0 * (mpg / sumo - 1.0)
+        rows.append(row)
+    return pd.DataFrame(rows)

@@ -9,6 +9,7 @@ import pandas as pd
 import pytest
 
 from i24sim.coupling.runner import PairOptions, run_pair
+from i24sim.coupling.sumo.leader_series import write_circles_csv
 from i24sim.scenarios.schema import load_scenario
 from i24sim.tools.analysis.one_lane import OneLane, cross_check, simulate
 from i24sim.tools.analysis.runs import ReportError
@@ -25,33 +26,34 @@ def _sumo(tmp_path, *overrides: str):
     return scenario, run / "baseline"
 
 
-def _speeds(run) -> tuple[np.ndarray, np.ndarray]:
-    """The leader's series and the followers' speeds from a SUMO run (rows: steps)."""
+def _speeds(run) -> np.ndarray:
+    """The followers' speeds from a SUMO run (rows: steps)."""
     fcd = pd.read_parquet(run / "fcd.parquet")
     ids = json.loads((run / "platoon.json").read_text())["ids"]
     wide = fcd.pivot(index="timestep_time", columns="vehicle_id", values="vehicle_speed")[ids]
-    v_leader = pd.read_csv(run / "leader.csv").v.to_numpy()[: len(wide)]
-    return v_leader, wide.to_numpy(float)[:, 1:]
+    return wide.to_numpy(float)[:, 1:]
 
 
 def test_without_noise_the_euler_model_is_sumos_platoon(tmp_path):
     scenario, run = _sumo(tmp_path, 'drivers.noise="none"')
-    v_leader, sumo = _speeds(run)
-    ours = simulate(v_leader, scenario, OneLane())
+    sumo = _speeds(run)
+    ours = simulate(scenario, OneLane())
     assert sumo.min() < 5.0  # the heavy leader stops the platoon: the test covers the stops
     # the same IDM, the same update: the two simulators agree to float32 output resolution
     assert np.abs(ours[: len(sumo)] - sumo).max() < 1e-3
-    other = simulate(v_leader, scenario, OneLane(update="ballistic"))
+    other = simulate(scenario, OneLane(update="ballistic"))
     assert np.abs(other[: len(sumo)] - sumo).max() > 0.05  # the update matters
 
 
 def test_the_failsafe_bounds_the_humans_acceleration(tmp_path):
+    """Behind a leader braking at 6 m/s^2 from 30 m/s: IDM brakes harder, the failsafe not."""
+    leader = tmp_path / "brake.csv"
+    v = np.concatenate([np.full(100, 30.0), np.maximum(30.0 - 0.6 * np.arange(1, 200), 0.0)])
+    write_circles_csv(leader, np.arange(v.size) * 0.1, v)
     scenario = load_scenario("paper_platoon.toml", ["platoon.followers=40",
-                             'platoon.severity="heavy"', "platoon.leader_seed=3"])  # fmt: skip
-    v_leader = np.concatenate([np.full(100, 30.0), np.maximum(30.0 - 0.6 * np.arange(1, 200),
-                                                              0.0)])  # fmt: skip  (6 m/s^2)
-    free = np.diff(simulate(v_leader, scenario, OneLane()), axis=0) / 0.1
-    safe = np.diff(simulate(v_leader, scenario, OneLane(failsafe=True)), axis=0) / 0.1
+                             f'platoon.leader="{leader}"'])  # fmt: skip
+    free = np.diff(simulate(scenario, OneLane()), axis=0) / 0.1
+    safe = np.diff(simulate(scenario, OneLane(failsafe=True)), axis=0) / 0.1
     assert free.min() < -3.5  # Table I's IDM brakes harder than 3 m/s^2 behind this leader
     assert safe.min() >= -3.0 - 1e-9 and safe.max() <= 1.5 + 1e-9
 

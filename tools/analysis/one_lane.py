@@ -1,9 +1,10 @@
 """An independent one-lane platoon in numpy: the paper's human-driven experiment without SUMO.
 
-It exists to find where two simulators of the same experiment differ. The platoon is the one of
-``paper_platoon.toml`` (IDM followers of Table I with ``sqrt(dt) N(0, sigma)`` acceleration
-noise, at IDM's equilibrium gap at the leader's first speed, the leader replaying its series
-by Euler steps as our replay does), and three things can be switched one at a time:
+It exists to find where two simulators of the same experiment differ. The platoon is the SUMO
+platoon of a scenario (``paper_platoon.toml``: IDM followers of Table I with
+``sqrt(dt) N(0, sigma)`` acceleration noise), started from the same layout (leader series,
+initial gaps and speed), the leader replaying its series by Euler steps as the SUMO replay
+does, and three things can be switched one at a time:
 
 * ``update``: ``"euler"`` (``v' = v + a dt``, ``x += v' dt``: SUMO's default) or
   ``"ballistic"`` (``x += v dt + a dt^2 / 2``: the CIRCLES one-lane simulator's humans);
@@ -28,10 +29,10 @@ import numpy as np
 import pandas as pd
 
 from i24sim.controller.circles_rl import failsafe_speed
-from i24sim.coupling.sumo.leader_series import load_circles_csv
-from i24sim.scenarios.schema import Scenario, load_scenario
+from i24sim.coupling.sumo.platoon import layout_for
+from i24sim.scenarios.schema import Scenario
 
-from .runs import ReportError
+from .runs import ReportError, scenario_of
 from .score import score_fcd
 
 __all__ = ["VARIANTS", "OneLane", "cross_check", "simulate"]
@@ -67,25 +68,24 @@ VARIANTS: dict[str, OneLane] = {
 }
 
 
-def simulate(
-    v_leader: np.ndarray, scenario: Scenario, variant: OneLane, seed: int | None = None
-) -> np.ndarray:
-    """Speeds [m/s] of the followers behind a leader series, one row per step.
+def simulate(scenario: Scenario, variant: OneLane, seed: int | None = None) -> np.ndarray:
+    """Speeds [m/s] of the followers of a platoon scenario, one row per step.
+
+    The start is the SUMO platoon's own (:func:`coupling.sumo.platoon.layout_for`: the
+    scenario's leader series, initial gaps and speeds), the drivers are its ``[drivers]``.
 
     Args:
-        v_leader: the leader's speed at every step [m/s] (step ``scenario.simulation.step_s``).
-        scenario: a platoon scenario (its drivers, noise sigma, followers, speed limit, seed).
+        scenario: a platoon scenario (e.g. the one a ``paper-table`` run ran).
         variant: the update and failsafe to use.
         seed: noise seed (default: the scenario's).
 
     Returns:
         ``(steps, followers)`` speeds [m/s], front to back; row 0 is the start.
     """
-    d, dt = scenario.drivers, scenario.simulation.step_s
-    n, v0 = scenario.platoon.followers, scenario.platoon.speed_limit_ms
-    sigma = float(dict(scenario.drivers.noise_params).get("sigma", 0.0))
-    if d.noise != "acceleration":
-        sigma = 0.0
+    layout = layout_for(scenario)
+    d, dt, v0 = scenario.drivers, layout.dt, scenario.platoon.speed_limit_ms
+    v_leader = layout.leader_v[: int(round(layout.horizon_s / dt)) + 1]
+    sigma = float(dict(d.noise_params).get("sigma", 0.0)) if d.noise == "acceleration" else 0.0
     rng = np.random.default_rng(scenario.seed if seed is None else seed)
     root_ab = 2.0 * np.sqrt(d.accel * d.decel)
 
@@ -93,18 +93,16 @@ def simulate(
         s_star = d.min_gap + np.maximum(0.0, v * d.tau + v * (v - v_l) / root_ab)
         return d.accel * (1.0 - (v / v0) ** d.delta - (s_star / np.maximum(s, 1e-3)) ** 2)
 
-    u0 = float(v_leader[0])
-    gap0 = (d.min_gap + u0 * d.tau) / np.sqrt(1.0 - (u0 / v0) ** d.delta)  # IDM equilibrium
-    x = -np.arange(1, n + 1) * (gap0 + d.length)  # fronts [m], the leader's at 0
-    v = np.full(n, u0)
-    x_l = 0.0
-    speeds = np.empty((len(v_leader), n))
+    x_l = float(layout.depart_pos[0])  # fronts [m]
+    x = np.asarray(layout.depart_pos[1:], dtype=float).copy()
+    v = np.full(len(x), float(layout.depart_speed))
+    speeds = np.empty((len(v_leader), len(x)))
     speeds[0] = v
     for k in range(1, len(v_leader)):
         lead_x = np.concatenate(([x_l], x[:-1]))
         lead_v = np.concatenate(([v_leader[k - 1]], v[:-1]))
         s = lead_x - x - d.length
-        a = idm(v, lead_v, s) + np.sqrt(dt) * rng.normal(0.0, sigma, n)
+        a = idm(v, lead_v, s) + np.sqrt(dt) * rng.normal(0.0, sigma, len(x))
         if variant.failsafe:
             v_safe = failsafe_speed(s, lead_v, dt, FAILSAFE_DECEL, FAILSAFE_MARGIN)
             a = np.where(v + a * dt > v_safe, np.clip((v_safe - v) / dt, *ACCEL_BOUNDS), a)
@@ -159,17 +157,16 @@ def cross_check(
     path = Path(paper_table) / "paper_table.json"
     if not path.is_file():
         raise ReportError(f"{path}: not found (give a folder written by i24sim paper-table)")
-    meta = json.loads(path.read_text())
-    scenario = load_scenario(meta["scenario"])
-    dt = scenario.simulation.step_s
     rows = []
-    for drive in meta["trajectories"]:
-        sumo = _mpg(Path(drive["baseline_run"]) / "fcd.parquet", fuel)
+    for drive in json.loads(path.read_text())["trajectories"]:
+        run = Path(drive["baseline_run"])
+        scenario = scenario_of(run)  # what SUMO ran, overrides included
+        sumo = _mpg(run / "fcd.parquet", fuel)
         row: dict[str, object] = {"drive": drive["name"], "congestion": drive["congestion"],
                                   "sumo": sumo}  # fmt: skip
-        _, v_leader = load_circles_csv(drive["leader"], dt)
         for name, variant in (variants or VARIANTS).items():
-            mpg = _mpg(_fcd(simulate(v_leader, scenario, variant), dt), fuel)
+            speeds = simulate(scenario, variant)
+            mpg = _mpg(_fcd(speeds, scenario.simulation.step_s), fuel)
             row[name] = mpg
             row[f"{name} [%]"] = 100.0 * (mpg / sumo - 1.0)
         rows.append(row)

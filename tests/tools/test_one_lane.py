@@ -63,3 +63,21 @@ def test_a_bad_variant_or_folder_is_a_one_line_error(tmp_path):
         OneLane(update="rk4")
     with pytest.raises(ReportError, match="paper_table.json: not found"):
         cross_check(tmp_path)
+
+
+def test_the_table_renders_each_drive_and_the_class_means(tmp_path):
+    from i24sim.tools.analysis.one_lane import VARIANTS
+    from i24sim.tools.report.one_lane import write_one_lane
+
+    rows = []
+    for name, cls, sumo in (("a", "heavy", 30.0), ("b", "heavy", 40.0), ("c", "light", 50.0)):
+        row = {"drive": name, "congestion": cls, "sumo": sumo}
+        for k, variant in enumerate(VARIANTS):
+            row[variant] = sumo * (1 + k / 100)
+            row[f"{variant} [%]"] = float(k)
+        rows.append(row)
+    md = write_one_lane(pd.DataFrame(rows), tmp_path, tmp_path / "pt", "paper")
+    text = md.read_text()
+    assert "| a | heavy | 30.00 | 30.00 (+0.00 %) | 30.30 (+1.00 %)" in text
+    assert "| **mean, heavy** (2) | | | +0.00 % | +1.00 % | +2.00 % | +3.00 % |" in text
+    assert (tmp_path / "one_lane.csv").is_file()

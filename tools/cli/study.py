@@ -184,9 +184,11 @@ def _platoon_ablation(args: argparse.Namespace) -> int:
 
 
 def _one_lane(args: argparse.Namespace) -> int:
+    from i24sim.tools.analysis.one_lane import cross_check
     from i24sim.tools.report.one_lane import write_one_lane
 
-    md = write_one_lane(args.paper_table, args.out, args.fuel_model)
+    table = cross_check(args.paper_table, fuel=args.fuel_model)
+    md = write_one_lane(table, args.out or args.paper_table, args.paper_table, args.fuel_model)
     print(md.read_text())
     return 0
 

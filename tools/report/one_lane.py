@@ -1,6 +1,7 @@
-"""``i24sim study one-lane``: SUMO's human-driven platoons beside the independent one-lane model.
+"""``i24sim study one-lane``'s tables: SUMO's human-driven platoons beside the one-lane model.
 
-Writes ``one_lane.md`` and ``one_lane.csv``: per drive of a ``paper-table`` folder, the MPG of
+Renders :func:`i24sim.tools.analysis.one_lane.cross_check` into ``one_lane.md`` and
+``one_lane.csv``: per drive of a ``paper-table`` folder, the MPG of
 SUMO's human-driven platoon and of :mod:`i24sim.tools.analysis.one_lane`'s variants (SUMO's
 Euler update, ballistic, the CIRCLES failsafe, both), with the change against SUMO, and the
 mean per congestion class (docs/platoon.md).
@@ -10,22 +11,23 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from i24sim.tools.analysis.one_lane import VARIANTS, cross_check
+import pandas as pd
+
+from i24sim.tools.analysis.one_lane import VARIANTS
 from i24sim.tools.report.common import number, signed
 
 ONE_LANE_MD = "one_lane.md"
 ONE_LANE_CSV = "one_lane.csv"
 
 
-def write_one_lane(paper_table: Path, out: Path | None = None, fuel: str = "paper") -> Path:
-    """Run the cross-check on a ``paper-table`` folder and write its tables; returns the .md."""
-    table = cross_check(paper_table, fuel=fuel)
-    folder = Path(out) if out else Path(paper_table)
+def write_one_lane(table: pd.DataFrame, folder: Path, source: Path, fuel: str) -> Path:
+    """Write the cross-check ``table`` of the ``paper-table`` folder ``source``; returns the .md."""
+    folder = Path(folder)
     folder.mkdir(parents=True, exist_ok=True)
     table.to_csv(folder / ONE_LANE_CSV, index=False)
     head = "| drive | congestion | SUMO | " + " | ".join(VARIANTS) + " |"
     lines = [
-        f"# The human-driven platoon: SUMO and the one-lane model ({paper_table})",
+        f"# The human-driven platoon: SUMO and the one-lane model ({source})",
         "",
         f"MPG (total) of the humans (fuel model {fuel}); in brackets the change against SUMO.",
         "",

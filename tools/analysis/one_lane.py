@@ -28,7 +28,14 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
-from i24sim.controller.circles_rl import failsafe_speed
+from i24sim.controller.circles_rl import (
+    ACCEL_MAX,
+    ACCEL_MIN,
+    FAILSAFE_DECEL,
+    FAILSAFE_MARGIN,
+    apply_failsafe,
+    failsafe_speed,
+)
 from i24sim.coupling.sumo.platoon import layout_for
 from i24sim.scenarios.schema import Scenario
 
@@ -36,11 +43,6 @@ from .runs import ReportError, scenario_of
 from .score import score_fcd
 
 __all__ = ["VARIANTS", "OneLane", "cross_check", "simulate"]
-
-FAILSAFE_DECEL = 3.0  # [m/s^2] the CIRCLES simulator's max_decel of every vehicle
-FAILSAFE_MARGIN = 2.5  # [m] its failsafe's min_gap
-ACCEL_BOUNDS = (-3.0, 1.5)  # [m/s^2] its vehicles' (max_decel, max_accel)
-
 
 @dataclass(frozen=True)
 class OneLane:
@@ -104,9 +106,10 @@ def simulate(scenario: Scenario, variant: OneLane, seed: int | None = None) -> n
         s = lead_x - x - d.length
         a = idm(v, lead_v, s) + np.sqrt(dt) * rng.normal(0.0, sigma, len(x))
         if variant.failsafe:
+            # the CIRCLES vehicles' failsafe and clip, the same for humans as for the RL AV
             v_safe = failsafe_speed(s, lead_v, dt, FAILSAFE_DECEL, FAILSAFE_MARGIN)
-            a = np.where(v + a * dt > v_safe, np.clip((v_safe - v) / dt, *ACCEL_BOUNDS), a)
-            a = np.clip(a, *ACCEL_BOUNDS)
+            a, _ = apply_failsafe(a, v, v_safe, dt, ACCEL_MIN, ACCEL_MAX)
+            a = np.clip(a, ACCEL_MIN, ACCEL_MAX)
         v_new = np.maximum(v + a * dt, 0.0)
         if variant.update == "ballistic":
             x = x + np.maximum(0.5 * (v + v_new) * dt, 0.0)

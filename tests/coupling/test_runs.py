@@ -229,9 +229,60 @@ def test_benchmark_plumbing(tmp_path):
     assert 0 < result.stepping_wall_s < math.inf
     assert 0 < result.observing_wall_s < math.inf
     assert result.observed_avs > 0  # the observation-only floor really observed vehicles
+    assert len(d["human_ratios"]) == 2 and 0 < d["human_own_share"] < 1
+    assert 0 < result.human_sumo_wall_s < math.inf
     assert result.vehicle_steps > 0 and result.loop_vehicle_steps > 0
     assert result.avs > 0
     assert list(tmp_path.glob("i24sim-bench-*")) == []  # temporary folders are removed
+
+
+def test_side_by_side_benchmark_pairs_every_timing_with_the_binary(tmp_path):
+    """`bench run --side-by-side`: one paired ratio per timing and round, never a timing."""
+    from i24sim.tools.bench.loop import benchmark_side_by_side
+
+    result = benchmark_side_by_side(_scenario(tmp_path, horizon=60), repeat=1, work_dir=tmp_path)
+    d = result.as_dict()
+    assert d["side_by_side"] and d["repeat"] == 1
+    for ratios in (result.ratios, result.human_ratios, result.stepping_ratios,
+                   result.observing_ratios):  # fmt: skip
+        assert len(ratios) == 1 and 0 < ratios[0] < math.inf
+    assert d["stepping_vs_sumo"] == round(result.stepping_ratios[0], 3)
+    assert result.observed_avs > 0 and result.avs > 0 and result.vehicle_steps > 0
+    assert 0 < result.loop_in_sumo_s < result.loop_wall_s
+    assert list(tmp_path.glob("i24sim-bench-*")) == []
+
+
+def test_profile_accounts_for_the_loops_own_work(tmp_path):
+    """`bench profile`: every component's exclusive time adds up to the loop's own work."""
+    from i24sim.tools.bench.profile import profile
+
+    baseline, controlled = profile(_scenario(tmp_path, horizon=90))
+    assert (baseline.kind, controlled.kind) == ("baseline", "controlled")
+    for p in (baseline, controlled):
+        assert 0 < p.own_s < p.loop_wall_s and 0 < p.sumo_wall_s < p.loop_wall_s
+        assert sum(wall for _, wall, _ in p.components) == pytest.approx(p.own_s)
+    names = {name: calls for name, _, calls in controlled.components}
+    n_steps = 900  # 90 s at 0.1 s
+    assert names["the step's own body"] == n_steps
+    assert 0 < names["observation (AVFleet.observe)"] <= n_steps
+    assert names["controller (step, diagnostics)"] >= names["observation (AVFleet.observe)"]
+    assert names["detectors / TSE"] > 0
+    human = {name for name, _, _ in baseline.components}
+    assert "observation (AVFleet.observe)" not in human and baseline.avs == 0
+    assert "controller (step, diagnostics)" not in human
+
+
+def test_main_job_bench_times_the_command_and_both_binaries(tmp_path):
+    """`bench main`: the README command, then both exported configurations through `sumo`."""
+    from i24sim.tools.bench.main_job import time_main_job
+
+    path = tmp_path / "short.toml"
+    path.write_text(SHORT.format(horizon=60))
+    t = time_main_job(path, [], work_dir=tmp_path)
+    assert set(t.run_wall_s) == set(t.binary_s) == {"baseline", "controlled"}
+    assert 0 < t.simulations_s < t.total_s and t.binaries_s == max(t.binary_s.values())
+    assert t.as_dict()["ratio"] > 0
+    assert list(tmp_path.glob("i24sim-bench-*")) == []
 
 
 def test_fork_internal_lanes_count_as_leaders(paired):

@@ -8,20 +8,27 @@ controller and the TSE. A third timing, libsumo stepping the same configuration 
 else in the loop (``python -m i24sim.tools.bench.loop CONFIG N_STEPS``), separates the library's
 own cost from the loop's; a fourth, libsumo stepping while reading the AVs' state the way the
 fleet does and nothing else (``... CONFIG N_STEPS EVERY``), is the floor of any Python loop
-that observes every ``EVERY``-th vehicle each step.
+that observes every ``EVERY``-th vehicle each step. The human-driven run is timed the same
+way against the binary on its own exported configuration: its loop has no AVs, no controller
+and no planner, so its ratio is what the loop costs a run that only steps, feeds the TSE and
+records.
 """
 
 from __future__ import annotations
 
+import functools
 import math
 import shutil
 import subprocess
 import sys
 import tempfile
+import threading
 import time
 import xml.etree.ElementTree as ET
+from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
+from typing import TypeVar
 
 import numpy as np
 
@@ -29,12 +36,14 @@ from i24sim.coupling.av.fleet import AVFleet
 from i24sim.coupling.execution import run_folder
 from i24sim.coupling.execution.run_folder import STATISTICS, PairFolder, RunFolder
 from i24sim.coupling.runner import PairOptions, run_pair
+from i24sim.coupling.sumo.network_files import write_run_files
 from i24sim.coupling.sumo.vehicle_types import HUMAN_TYPE
 from i24sim.scenarios.schema import Scenario
 from i24sim.sumo_net.binaries import binary
 
 #: A run's SUMO inputs, the configuration first.
 _INPUTS = (run_folder.SUMO_CONFIG, run_folder.ROUTES, run_folder.DETECTORS, run_folder.BOUNDARY)
+T = TypeVar("T")
 #: This module: the child process of :func:`libsumo_stepping` (``python -m CHILD ...``).
 CHILD = "i24sim.tools.bench.loop"
 
@@ -59,8 +68,15 @@ class BenchResult:
             with the fleet's getters, no controller, no commands [s] (the floor of the loop).
         observed_avs: vehicles the observation-only timing observed (its traffic is the
             reference's, so about ``avs``).
-        repeat: how many rounds of the four timings were run, alternately.
+        human_wall_s: wall time of the human-driven libsumo run [s].
+        human_in_sumo_s: of that, the time inside libsumo [s].
+        human_sumo_wall_s: plain ``sumo`` on the human-driven run's exported configuration [s].
+        repeat: how many rounds of the timings were run, alternately.
         ratios: loop / sumo of each round.
+        human_ratios: human-driven loop / sumo of each round.
+        stepping_ratios: libsumo stepping alone / sumo of each round (side by side only).
+        observing_ratios: stepping + observing / sumo of each round (side by side only).
+        side_by_side: each timing ran at the same time as the binary on the other core.
     """
 
     simulated_s: float
@@ -73,19 +89,36 @@ class BenchResult:
     stepping_wall_s: float = math.nan
     observing_wall_s: float = math.nan
     observed_avs: int = 0
+    human_wall_s: float = math.nan
+    human_in_sumo_s: float = math.nan
+    human_sumo_wall_s: float = math.nan
     repeat: int = 1
     ratios: tuple[float, ...] = ()
+    human_ratios: tuple[float, ...] = ()
+    stepping_ratios: tuple[float, ...] = ()
+    observing_ratios: tuple[float, ...] = ()
+    side_by_side: bool = False
 
     @property
     def ratio(self) -> float:
         """Controlled-run time over plain-sumo time (median of the pairs)."""
         return float(np.median(self.ratios)) if self.ratios else self.loop_wall_s / self.sumo_wall_s
 
+    @property
+    def human_ratio(self) -> float:
+        """Human-driven run time over plain-sumo time on its configuration (median)."""
+        return float(np.median(self.human_ratios)) if self.human_ratios else math.nan
+
+    def _vs_sumo(self, wall: float, ratios: tuple[float, ...]) -> float:
+        """A timing over the binary's: the median of paired ratios when there are any."""
+        return float(np.median(ratios)) if ratios else wall / self.sumo_wall_s
+
     def as_dict(self) -> dict:
         """JSON-able dict with derived rates."""
         return {
             "simulated_s": self.simulated_s,
             "repeat": self.repeat,
+            "side_by_side": self.side_by_side,
             "loop_wall_s": round(self.loop_wall_s, 2),
             "loop_in_sumo_s": round(self.loop_in_sumo_s, 2),
             "loop_own_share": round(1.0 - self.loop_in_sumo_s / self.loop_wall_s, 4),
@@ -94,9 +127,11 @@ class BenchResult:
             "ratios": [round(r, 3) for r in self.ratios],
             "libsumo_vs_sumo": round(self.loop_in_sumo_s / self.sumo_wall_s, 3),
             "stepping_wall_s": round(self.stepping_wall_s, 2),
-            "stepping_vs_sumo": round(self.stepping_wall_s / self.sumo_wall_s, 3),
+            "stepping_vs_sumo": round(self._vs_sumo(self.stepping_wall_s, self.stepping_ratios), 3),
             "observing_wall_s": round(self.observing_wall_s, 2),
-            "observing_vs_sumo": round(self.observing_wall_s / self.sumo_wall_s, 3),
+            "observing_vs_sumo": round(
+                self._vs_sumo(self.observing_wall_s, self.observing_ratios), 3
+            ),
             "real_time_factor_loop": round(self.simulated_s / self.loop_wall_s, 2),
             "real_time_factor_sumo": round(self.simulated_s / self.sumo_wall_s, 2),
             "vehicle_steps": self.vehicle_steps,
@@ -105,10 +140,15 @@ class BenchResult:
             "vehicle_steps_per_s_sumo": round(self.vehicle_steps / self.sumo_wall_s),
             "avs": self.avs,
             "observed_avs": self.observed_avs,
+            "human_wall_s": round(self.human_wall_s, 2),
+            "human_sumo_wall_s": round(self.human_sumo_wall_s, 2),
+            "human_ratio": round(self.human_ratio, 3),
+            "human_ratios": [round(r, 3) for r in self.human_ratios],
+            "human_own_share": round(1.0 - self.human_in_sumo_s / self.human_wall_s, 4),
         }
 
 
-def _copy_inputs(run_dir: Path, tmp: str) -> Path:
+def copy_inputs(run_dir: Path, tmp: str) -> Path:
     """Copy a run's SUMO inputs into ``tmp``; the path of the copied configuration."""
     run = RunFolder(run_dir)
     for name in _INPUTS:
@@ -126,7 +166,7 @@ def libsumo_stepping(run_dir: Path, n_steps: int, observe_every: int = 0) -> tup
     (wall [s], vehicles observed).
     """
     with tempfile.TemporaryDirectory(prefix="i24sim-bench-") as tmp:
-        config = _copy_inputs(run_dir, tmp)
+        config = copy_inputs(run_dir, tmp)
         args = [str(config), str(n_steps), str(observe_every)]
         done = subprocess.run(
             [sys.executable, "-m", CHILD, *args],
@@ -141,7 +181,7 @@ def libsumo_stepping(run_dir: Path, n_steps: int, observe_every: int = 0) -> tup
 def plain_sumo(run_dir: Path) -> tuple[float, int]:
     """Run ``sumo -c run.sumocfg`` on a copy of a run's inputs; (wall [s], vehicle updates)."""
     with tempfile.TemporaryDirectory(prefix="i24sim-bench-") as tmp:
-        config = _copy_inputs(run_dir, tmp)
+        config = copy_inputs(run_dir, tmp)
         t0 = time.perf_counter()
         subprocess.run(
             [binary("sumo"), "-c", str(config)],
@@ -158,19 +198,100 @@ def vehicle_updates(statistics: Path) -> int:
     return round(float(perf.get("vehicleUpdatesPerSecond")) * float(perf.get("clockDuration")))
 
 
-def benchmark(scenario: Scenario, repeat: int = 3, work_dir: Path | None = None) -> BenchResult:
-    """Time the controlled run and plain ``sumo`` on its exported configuration.
+def _beside_sumo(config_run: Path, timed: Callable[[], T]) -> tuple[T, tuple[float, int]]:
+    """Run ``timed()`` while plain ``sumo`` runs ``config_run``'s inputs on the other core.
 
-    Four timings, alternately ``repeat`` times, medians reported (single timings of the
+    Both start together, so a drift of the machine's speed (on a shared host, single
+    timings of the same run varied by up to 1.8x) slows both alike. Returns (``timed()``'s
+    result, the binary's (wall time [s], vehicle updates)).
+    """
+    box: list[tuple[float, int]] = []
+    thread = threading.Thread(target=lambda: box.append(plain_sumo(config_run)))
+    thread.start()
+    try:
+        result = timed()
+    finally:
+        thread.join()
+    return result, box[0]
+
+
+def benchmark_side_by_side(
+    scenario: Scenario, repeat: int = 3, work_dir: Path | None = None
+) -> BenchResult:
+    """As :func:`benchmark`, but every timing runs at the same time as the binary.
+
+    Each round pairs the binary (on the exported configuration, written once) with, in turn,
+    the controlled run, the human-driven run, libsumo stepping alone and stepping while
+    observing; each ratio is of one pair, and the medians are over the rounds.
+    """
+    cols: dict[str, list[float]] = {k: [] for k in (
+        "wall", "in_sumo", "ref", "ratio", "human_wall", "human_in_sumo", "human_ref",
+        "human_ratio", "stepping", "stepping_ratio", "observing", "observing_ratio")}  # fmt: skip
+    with tempfile.TemporaryDirectory(prefix="i24sim-bench-", dir=work_dir) as tmp:
+        prep = Path(tmp) / "inputs"
+        write_run_files(scenario, prep)
+        n_steps = round(scenario.simulation.horizon_s / scenario.simulation.step_s)
+        for r in range(max(1, repeat)):
+            for kind, prefix in (("controlled", ""), ("baseline", "human_")):
+                opts = PairOptions(jobs=1, kinds=(kind,))
+                timed = functools.partial(run_pair, scenario, Path(tmp) / f"{kind}-{r}", opts)
+                folder, (ref, updates) = _beside_sumo(prep, timed)
+                summary = PairFolder(folder).run(kind).summary()
+                cols[f"{prefix}wall"].append(summary["wall_s"])
+                cols[f"{prefix}in_sumo"].append(summary["sumo_wall_s"])
+                cols[f"{prefix}ref"].append(ref)
+                cols[f"{prefix}ratio"].append(summary["wall_s"] / ref)
+                if kind == "controlled":
+                    run, controlled = PairFolder(folder).run(kind), summary
+            for key, every in (("stepping", 0), ("observing", controlled["av_every"])):
+                timed = functools.partial(libsumo_stepping, run.path, n_steps, every)
+                (wall, observed), (ref, _) = _beside_sumo(prep, timed)
+                cols[key].append(wall)
+                cols[f"{key}_ratio"].append(wall / ref)
+        loop_updates = vehicle_updates(run.file(STATISTICS))
+    med = {k: float(np.median(v)) for k, v in cols.items()}
+    return BenchResult(
+        simulated_s=controlled["simulated_s"],
+        loop_wall_s=med["wall"],
+        loop_in_sumo_s=med["in_sumo"],
+        sumo_wall_s=med["ref"],
+        vehicle_steps=updates,
+        avs=controlled["avs"],
+        loop_vehicle_steps=loop_updates,
+        stepping_wall_s=med["stepping"],
+        observing_wall_s=med["observing"],
+        observed_avs=observed,
+        human_wall_s=med["human_wall"],
+        human_in_sumo_s=med["human_in_sumo"],
+        human_sumo_wall_s=med["human_ref"],
+        repeat=len(cols["ratio"]),
+        ratios=tuple(cols["ratio"]),
+        human_ratios=tuple(cols["human_ratio"]),
+        stepping_ratios=tuple(cols["stepping_ratio"]),
+        observing_ratios=tuple(cols["observing_ratio"]),
+        side_by_side=True,
+    )
+
+
+def benchmark(scenario: Scenario, repeat: int = 3, work_dir: Path | None = None) -> BenchResult:
+    """Time the controlled and human-driven runs and plain ``sumo`` on their configurations.
+
+    Six timings, alternately ``repeat`` times, medians reported (single timings of the
     same run vary by 10-20 % on a shared machine): the controlled run, libsumo stepping its
     exported configuration with nothing else in the loop, libsumo stepping it while only
-    observing the AVs, and the ``sumo`` binary on it.
+    observing the AVs, the ``sumo`` binary on it, then the human-driven run and the binary on
+    its exported configuration. One simulation at a time.
     """
     loop, in_sumo, stepping, observing, ref, ratios = [], [], [], [], [], []
+    human, human_in_sumo, human_ref, human_ratios = [], [], [], []
     for _ in range(max(1, repeat)):
         with tempfile.TemporaryDirectory(prefix="i24sim-bench-", dir=work_dir) as tmp:
-            out = run_pair(scenario, Path(tmp) / "run", PairOptions(kinds=("controlled",)))
-            run = PairFolder(out).run("controlled")
+            out = run_pair(scenario, Path(tmp) / "run", PairOptions(jobs=1))
+            pair = PairFolder(out)
+            base = pair.run("baseline")
+            base_summary = base.summary()
+            human_sumo = plain_sumo(base.path)[0]
+            run = pair.run("controlled")
             summary = run.summary()
             n_steps = round(summary["simulated_s"] / summary["step_s"])
             stepping.append(libsumo_stepping(run.path, n_steps)[0])
@@ -182,6 +303,10 @@ def benchmark(scenario: Scenario, repeat: int = 3, work_dir: Path | None = None)
         in_sumo.append(summary["sumo_wall_s"])
         ref.append(sumo_wall)
         ratios.append(summary["wall_s"] / sumo_wall)
+        human.append(base_summary["wall_s"])
+        human_in_sumo.append(base_summary["sumo_wall_s"])
+        human_ref.append(human_sumo)
+        human_ratios.append(base_summary["wall_s"] / human_sumo)
     return BenchResult(
         simulated_s=summary["simulated_s"],
         loop_wall_s=float(np.median(loop)),
@@ -193,8 +318,12 @@ def benchmark(scenario: Scenario, repeat: int = 3, work_dir: Path | None = None)
         stepping_wall_s=float(np.median(stepping)),
         observing_wall_s=float(np.median(observing)),
         observed_avs=observed,
+        human_wall_s=float(np.median(human)),
+        human_in_sumo_s=float(np.median(human_in_sumo)),
+        human_sumo_wall_s=float(np.median(human_ref)),
         repeat=len(ratios),
         ratios=tuple(ratios),
+        human_ratios=tuple(human_ratios),
     )
 
 

@@ -1,4 +1,4 @@
-"""``i24sim bench run | controller | score``: performance benchmarks (never timed tests)."""
+"""``i24sim bench run | profile | main | ...``: performance benchmarks (never timed tests)."""
 
 from __future__ import annotations
 
@@ -17,20 +17,29 @@ def register(sub: argparse._SubParsersAction) -> None:
 
     run = cmds.add_parser(
         "run",
-        help="controlled run vs plain sumo on the same exported configuration",
+        help="controlled and human-driven runs vs plain sumo on the same exported configurations",
         description="Runs the controlled (mixed-autonomy) simulation of SCENARIO through the "
         "libsumo loop, then, on the same inputs with the same outputs, libsumo stepping alone, "
-        "libsumo stepping while only observing the AVs, and plain `sumo -c run.sumocfg`; "
-        "prints the ratio, real-time factors and vehicle-steps per second.",
+        "libsumo stepping while only observing the AVs, and plain `sumo -c run.sumocfg`; then "
+        "the human-driven run against plain sumo on its own configuration; prints the ratios, "
+        "real-time factors and vehicle-steps per second.",
     )
     run.add_argument("scenario", type=Path, nargs="?", default=Path("scenarios/i24_moderate.toml"))
     run.add_argument("--horizon", type=float, help="override simulation.horizon_s [s]")
     add_overrides(run)
     run.add_argument(
-        "--repeat", type=int, default=3, help="rounds of the four timings; medians are reported"
+        "--repeat", type=int, default=3, help="rounds of the timings; medians are reported"
+    )
+    run.add_argument(
+        "--side-by-side",
+        action="store_true",
+        help="time each run while the binary runs beside it on the other core (pairs share the "
+        "machine's speed drift; for hosts where single timings vary by more than 10 %%)",
     )
     run.add_argument("--json", action="store_true", help="print one JSON object")
     run.set_defaults(func=_bench_run)
+
+    _register_profile_main(cmds)
 
     ctrl = cmds.add_parser("controller", help="command_speed / TwoLayerController.step rates")
     ctrl.add_argument("--n-av", type=int, default=100)
@@ -85,22 +94,52 @@ def register(sub: argparse._SubParsersAction) -> None:
     score.set_defaults(func=_bench_score)
 
 
+def _register_profile_main(cmds: argparse._SubParsersAction) -> None:
+    """``bench profile`` and ``bench main``."""
+    prof = cmds.add_parser(
+        "profile",
+        help="the loop's own work per component (human-driven and controlled run)",
+        description="Runs each simulation of SCENARIO in its own process with a timer around "
+        "every component of the loop and prints each component's share of the loop's own work "
+        "(docs/performance.md).",
+    )
+    prof.add_argument("scenario", type=Path, nargs="?", default=Path("scenarios/i24_moderate.toml"))
+    prof.add_argument("--horizon", type=float, help="override simulation.horizon_s [s]")
+    add_overrides(prof)
+    prof.add_argument("--json", action="store_true", help="print one JSON object")
+    prof.set_defaults(func=_bench_profile)
+
+    main = cmds.add_parser(
+        "main",
+        help="the main job's whole wall time vs the two sumo binaries side by side",
+        description="Runs `i24sim run SCENARIO` as a user would (both simulations, scoring, "
+        "validation, report), then plain sumo on both runs' exported configurations side by "
+        "side, and prints the ratio (docs/performance.md).",
+    )
+    main.add_argument("scenario", type=Path, nargs="?", default=Path("scenarios/i24_moderate.toml"))
+    add_overrides(main)
+    main.add_argument("--json", action="store_true", help="print one JSON object")
+    main.set_defaults(func=_bench_main)
+
+
 def _bench_run(args: argparse.Namespace) -> int:
     from i24sim.scenarios.schema import load_scenario
-    from i24sim.tools.bench.loop import benchmark
+    from i24sim.tools.bench.loop import benchmark, benchmark_side_by_side
 
     overrides = list(args.overrides)
     if args.horizon:
         overrides.append(f"simulation.horizon_s={args.horizon}")
     overrides.append("outputs.report=false")
     scenario = load_scenario(args.scenario, overrides)
-    result = benchmark(scenario, repeat=args.repeat).as_dict()
+    timing = benchmark_side_by_side if args.side_by_side else benchmark
+    result = timing(scenario, repeat=args.repeat).as_dict()
     if args.json:
         print(json.dumps(result, indent=2))
         return 0
     print(
         f"{scenario.name}: {result['simulated_s']:g} s simulated, {result['avs']} AVs, "
-        f"medians of {result['repeat']} alternating timings"
+        f"medians of {result['repeat']} "
+        + ("side-by-side pairs" if result["side_by_side"] else "alternating timings")
     )
     print(
         f"  libsumo loop (controller + TSE + FCD): {result['loop_wall_s']:8.1f} s wall, "
@@ -130,10 +169,59 @@ def _bench_run(args: argparse.Namespace) -> int:
         f"work (observation, controller, TSE); libsumo's own time / plain sumo: "
         f"{result['libsumo_vs_sumo']:.3f}"
     )
+    pairs = ", ".join(f"{r:.3f}" for r in result["human_ratios"])
+    print(
+        f"  human-driven run: {result['human_wall_s']:.1f} s wall against plain sumo's "
+        f"{result['human_sumo_wall_s']:.1f} s on its configuration: ratio "
+        f"{result['human_ratio']:.3f} (pairs: {pairs}; the loop's own work "
+        f"{100 * result['human_own_share']:.1f} %)"
+    )
     extra = result["vehicle_steps_loop"] / result["vehicle_steps"] - 1.0
     print(
         f"  the controlled traffic itself: {100 * extra:+.1f} % vehicle-steps against the "
         "reference's human traffic"
+    )
+    return 0
+
+
+def _bench_profile(args: argparse.Namespace) -> int:
+    from i24sim.scenarios.schema import load_scenario
+    from i24sim.tools.bench.profile import profile
+
+    overrides = list(args.overrides)
+    if args.horizon:
+        overrides.append(f"simulation.horizon_s={args.horizon}")
+    profiles = profile(load_scenario(args.scenario, overrides))
+    if args.json:
+        print(json.dumps([p.__dict__ | {"own_share": p.own_share} for p in profiles], indent=2))
+        return 0
+    for p in profiles:
+        print(
+            f"{p.kind}: loop {p.loop_wall_s:.1f} s wall, {p.sumo_wall_s:.1f} s inside libsumo, "
+            f"own work {p.own_s:.2f} s ({100 * p.own_share:.1f} % of the loop), {p.avs} AVs"
+        )
+        for name, wall, calls in p.components:
+            print(f"  {name:<40} {100 * wall / p.own_s:5.1f} %  {wall:7.3f} s  {calls:>8,} calls")
+    return 0
+
+
+def _bench_main(args: argparse.Namespace) -> int:
+    from i24sim.tools.bench.main_job import time_main_job
+
+    r = time_main_job(args.scenario, list(args.overrides)).as_dict()
+    if args.json:
+        print(json.dumps(r, indent=2))
+        return 0
+    print(
+        f"main job ({args.scenario}): {r['total_s']:.1f} s wall (simulations done after "
+        f"{r['simulations_s']:.1f} s; scoring, validation and the report "
+        f"{r['after_simulations_s']:.1f} s); runs' loops "
+        + ", ".join(f"{k} {v:.1f} s" for k, v in r["run_wall_s"].items())
+    )
+    print(
+        f"two sumo binaries side by side: {r['binaries_s']:.1f} s ("
+        + ", ".join(f"{k} {v:.1f} s" for k, v in r["binary_s"].items())
+        + f"); ratio {r['ratio']:.3f}"
     )
     return 0
 

@@ -16,6 +16,7 @@ unprofiled one; use ``bench run`` for ratios to the binary and this for shares.
 from __future__ import annotations
 
 import functools
+import importlib
 import json
 import subprocess
 import sys
@@ -26,8 +27,10 @@ from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
 
+from i24sim.coupling import worker
 from i24sim.coupling.execution.executor import Job
 from i24sim.coupling.execution.run_folder import RUN_KINDS
+from i24sim.coupling.loop import simulation as sim
 from i24sim.scenarios.schema import Scenario
 
 #: This module: the child process of :func:`profile_run` (``python -m CHILD JOB.json``).
@@ -92,9 +95,7 @@ class _Timers:
 
 def _install(timers: _Timers) -> None:
     """Wrap every component of :data:`COMPONENTS`, libsumo's calls and the per-run objects."""
-    import importlib
-
-    import libsumo
+    import libsumo  # only the child process loads SUMO
 
     for name, module, cls, attr in COMPONENTS:
         owner = importlib.import_module(module)
@@ -103,8 +104,6 @@ def _install(timers: _Timers) -> None:
     for attr in ("getDepartedIDList", "getArrivedIDList"):
         raw = getattr(libsumo.simulation, attr)
         setattr(libsumo.simulation, attr, timers.wrap("departures / arrivals", raw))
-    sim = importlib.import_module("i24sim.coupling.loop.simulation")
-    worker = importlib.import_module("i24sim.coupling.worker")
     make_hooks = worker.make_hooks
 
     def hooks(*args, **kwargs) -> list:
@@ -134,10 +133,8 @@ def _profile_job(job_path: Path) -> dict:
     """Run one job file with the timers installed; the profile as a JSON-able dict."""
     timers = _Timers()
     _install(timers)
-    from i24sim.coupling.worker import run_job_file
-
     t0 = time.perf_counter()
-    summary = run_job_file(job_path)
+    summary = worker.run_job_file(job_path)
     total = time.perf_counter() - t0
     sumo = timers.wall.pop(SUMO, 0.0)
     timers.calls.pop(SUMO, None)

@@ -15,30 +15,7 @@ def register(sub: argparse._SubParsersAction) -> None:
     """Add the ``bench`` command group."""
     cmds = add_group(sub, "bench", "performance benchmarks", "bench_command", "WHAT")
 
-    run = cmds.add_parser(
-        "run",
-        help="controlled and human-driven runs vs plain sumo on the same exported configurations",
-        description="Runs the controlled (mixed-autonomy) simulation of SCENARIO through the "
-        "libsumo loop, then, on the same inputs with the same outputs, libsumo stepping alone, "
-        "libsumo stepping while only observing the AVs, and plain `sumo -c run.sumocfg`; then "
-        "the human-driven run against plain sumo on its own configuration; prints the ratios, "
-        "real-time factors and vehicle-steps per second.",
-    )
-    run.add_argument("scenario", type=Path, nargs="?", default=Path("scenarios/i24_moderate.toml"))
-    run.add_argument("--horizon", type=float, help="override simulation.horizon_s [s]")
-    add_overrides(run)
-    run.add_argument(
-        "--repeat", type=int, default=3, help="rounds of the timings; medians are reported"
-    )
-    run.add_argument(
-        "--side-by-side",
-        action="store_true",
-        help="time each run while the binary runs beside it on the other core (pairs share the "
-        "machine's speed drift; for hosts where single timings vary by more than 10 %%)",
-    )
-    run.add_argument("--json", action="store_true", help="print one JSON object")
-    run.set_defaults(func=_bench_run)
-
+    _register_run(cmds)
     _register_profile_main(cmds)
 
     ctrl = cmds.add_parser("controller", help="command_speed / TwoLayerController.step rates")
@@ -92,6 +69,33 @@ def register(sub: argparse._SubParsersAction) -> None:
     score = cmds.add_parser("score", help="FCD scoring throughput (rows per second, one core)")
     score.add_argument("--rows", type=int, default=5_000_000)
     score.set_defaults(func=_bench_score)
+
+
+def _register_run(cmds: argparse._SubParsersAction) -> None:
+    """``bench run``."""
+    run = cmds.add_parser(
+        "run",
+        help="controlled and human-driven runs vs plain sumo on the same exported configurations",
+        description="Runs the controlled (mixed-autonomy) simulation of SCENARIO through the "
+        "libsumo loop, then, on the same inputs with the same outputs, libsumo stepping alone, "
+        "libsumo stepping while only observing the AVs, and plain `sumo -c run.sumocfg`; then "
+        "the human-driven run against plain sumo on its own configuration; prints the ratios, "
+        "real-time factors and vehicle-steps per second.",
+    )
+    run.add_argument("scenario", type=Path, nargs="?", default=Path("scenarios/i24_moderate.toml"))
+    run.add_argument("--horizon", type=float, help="override simulation.horizon_s [s]")
+    add_overrides(run)
+    run.add_argument(
+        "--repeat", type=int, default=3, help="rounds of the timings; medians are reported"
+    )
+    run.add_argument(
+        "--side-by-side",
+        action="store_true",
+        help="time each run while the binary runs beside it on the other core (pairs share the "
+        "machine's speed drift; for hosts where single timings vary by more than 10 %%)",
+    )
+    run.add_argument("--json", action="store_true", help="print one JSON object")
+    run.set_defaults(func=_bench_run)
 
 
 def _register_profile_main(cmds: argparse._SubParsersAction) -> None:

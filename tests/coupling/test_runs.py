@@ -280,7 +280,7 @@ def test_main_job_bench_times_the_command_and_both_binaries(tmp_path):
     path.write_text(SHORT.format(horizon=60))
     t = time_main_job(path, [], work_dir=tmp_path)
     assert set(t.run_wall_s) == set(t.binary_s) == {"baseline", "controlled"}
-    assert 0 < t.simulations_s < t.total_s and t.binaries_s == max(t.binary_s.values())
+    assert 0 < t.simulations_s < t.total_s and t.binaries_s >= max(t.binary_s.values())
     assert t.as_dict()["ratio"] > 0
     assert list(tmp_path.glob("i24sim-bench-*")) == []
 

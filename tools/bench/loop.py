@@ -148,7 +148,7 @@ class BenchResult:
         }
 
 
-def copy_inputs(run_dir: Path, tmp: str) -> Path:
+def _copy_inputs(run_dir: Path, tmp: str) -> Path:
     """Copy a run's SUMO inputs into ``tmp``; the path of the copied configuration."""
     run = RunFolder(run_dir)
     for name in _INPUTS:
@@ -166,7 +166,7 @@ def libsumo_stepping(run_dir: Path, n_steps: int, observe_every: int = 0) -> tup
     (wall [s], vehicles observed).
     """
     with tempfile.TemporaryDirectory(prefix="i24sim-bench-") as tmp:
-        config = copy_inputs(run_dir, tmp)
+        config = _copy_inputs(run_dir, tmp)
         args = [str(config), str(n_steps), str(observe_every)]
         done = subprocess.run(
             [sys.executable, "-m", CHILD, *args],
@@ -181,7 +181,7 @@ def libsumo_stepping(run_dir: Path, n_steps: int, observe_every: int = 0) -> tup
 def plain_sumo(run_dir: Path) -> tuple[float, int]:
     """Run ``sumo -c run.sumocfg`` on a copy of a run's inputs; (wall [s], vehicle updates)."""
     with tempfile.TemporaryDirectory(prefix="i24sim-bench-") as tmp:
-        config = copy_inputs(run_dir, tmp)
+        config = _copy_inputs(run_dir, tmp)
         t0 = time.perf_counter()
         subprocess.run(
             [binary("sumo"), "-c", str(config)],

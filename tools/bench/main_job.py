@@ -12,13 +12,13 @@ from __future__ import annotations
 import subprocess
 import sys
 import tempfile
+import threading
 import time
 from dataclasses import dataclass
 from pathlib import Path
 
 from i24sim.coupling.execution.run_folder import SUMMARY, PairFolder
-from i24sim.sumo_net.binaries import binary
-from i24sim.tools.bench.loop import copy_inputs
+from i24sim.tools.bench.loop import plain_sumo
 
 
 @dataclass(frozen=True)
@@ -29,7 +29,8 @@ class MainJobTiming:
         total_s: the whole ``i24sim run`` command, process start to exit [s].
         simulations_s: from the start until the later of the two simulations finished [s].
         run_wall_s: each run's own loop wall time from its summary (kind -> [s]).
-        binaries_s: both exported configurations run by ``sumo`` at the same time [s].
+        binaries_s: both exported configurations run by ``sumo`` at the same time, until the
+            later finished [s].
         binary_s: each binary's wall time (kind -> [s]).
     """
 
@@ -72,23 +73,17 @@ def time_main_job(
         runs = {kind: pair.run(kind) for kind in pair.kinds()}
         simulations = max(r.file(SUMMARY).stat().st_mtime for r in runs.values()) - t0
         run_wall = {kind: float(r.summary()["wall_s"]) for kind, r in runs.items()}
-        configs = {}
-        for kind, run in runs.items():
-            (Path(tmp) / kind).mkdir()
-            configs[kind] = copy_inputs(run.path, str(Path(tmp) / kind))
+        ends: dict[str, float] = {}
+        threads = [
+            threading.Thread(target=lambda k=kind, r=run: ends.update({k: plain_sumo(r.path)[0]}))
+            for kind, run in runs.items()
+        ]
         started = time.perf_counter()
-        procs = {
-            kind: subprocess.Popen(
-                [binary("sumo"), "-c", str(c)], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL
-            )  # fmt: skip
-            for kind, c in configs.items()
-        }
-        ends = {}
-        while len(ends) < len(procs):
-            for kind, p in procs.items():
-                if kind not in ends and p.poll() is not None:
-                    if p.returncode:
-                        raise RuntimeError(f"sumo failed on the {kind} configuration")
-                    ends[kind] = time.perf_counter() - started
-            time.sleep(0.05)
-        return MainJobTiming(total, simulations, run_wall, max(ends.values()), ends)
+        for thread in threads:
+            thread.start()
+        for thread in threads:
+            thread.join()
+        both = time.perf_counter() - started
+        if failed := sorted(set(runs) - set(ends)):
+            raise RuntimeError(f"sumo failed on the {', '.join(failed)} configuration of {out}")
+        return MainJobTiming(total, simulations, run_wall, both, ends)

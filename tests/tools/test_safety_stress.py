@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import json
+
 import numpy as np
 import pandas as pd
 import pytest
@@ -11,7 +13,7 @@ from i24sim.scenarios.sweep import parse_sweep
 from i24sim.tools.analysis.braking import braking_counts, hard_brakings
 from i24sim.tools.batch.engine import run_batch
 from i24sim.tools.cli import main
-from i24sim.tools.report.safety_stress import STRESS_CSV
+from i24sim.tools.report.safety_stress import STRESS_CSV, _controller_kind
 
 
 def test_hard_brakings_count_events_not_steps():
@@ -55,3 +57,13 @@ def test_stress_table_of_a_real_batch(tmp_path, capsys):
         assert row.aeb_activations == counts.aeb_activations
         assert row.hard_brakings_per_av_h == pytest.approx(counts.hard_brakings / counts.av_hours)
     assert "AEB activations" in capsys.readouterr().out
+
+
+def test_a_kind_that_is_not_swept_comes_from_the_runs_job(tmp_path):
+    """A sweep that sets `controller.kind` in `[set]` has no such column: the job file says it."""
+    run = tmp_path / "abc-s1"
+    run.mkdir()
+    (run / "job.json").write_text(json.dumps({"scenario": {"controller": {"kind": "circles_rl"}}}))
+    assert _controller_kind(run) == "circles_rl"
+    (run / "job.json").write_text(json.dumps({"scenario": {}}))
+    assert _controller_kind(run) == "two_layer"

@@ -10,10 +10,12 @@ of all vehicles. Writes ``safety_stress.md`` and ``safety_stress.csv``.
 
 from __future__ import annotations
 
+import json
 from pathlib import Path
 
 import pandas as pd
 
+from i24sim.coupling.execution.run_folder import JOB, RunFolder
 from i24sim.tools.analysis.batch_folder import RUNS_DIR
 from i24sim.tools.analysis.braking import braking_counts
 from i24sim.tools.analysis.stats import cell_columns, load_results, output_dir
@@ -34,6 +36,12 @@ def _labels(table: pd.DataFrame, cols: list[str]) -> pd.Series:
     )
 
 
+def _controller_kind(run: Path) -> str:
+    """The controller kind a batch run's worker was given (its job file's scenario)."""
+    job = json.loads(RunFolder(run).file(JOB).read_text())
+    return str(job["scenario"].get("controller", {}).get("kind", "two_layer"))
+
+
 def stress_table(batch: Path) -> pd.DataFrame:
     """One row per cell: the counts summed over its finished seeds, and the rates per AV-hour."""
     table = load_results(batch)
@@ -45,7 +53,13 @@ def stress_table(batch: Path) -> pd.DataFrame:
     ctrl = ("controller.kind", "controller.params")
     cols = [c for c in cell_columns(table) if c not in ctrl]
     done["cell"] = _labels(done, cols) if cols else "(base)"
-    kind = done.get("controller.kind", pd.Series("two_layer", index=done.index))
+    kind = (
+        done["controller.kind"]
+        if "controller.kind" in done
+        else pd.Series(
+            [_controller_kind(folder / RUNS_DIR / run) for run in done["run"]], index=done.index
+        )
+    )  # not swept: the kind each run was given (a sweep's [set], or its base scenario)
     params = done.get("controller.params", pd.Series("{}", index=done.index)).astype(str)
     done["controller"] = kind.where(params.isin(("{}", "")), kind + " " + params)
     grouped = done.groupby(["cell", "controller"], sort=False)

@@ -71,6 +71,25 @@ def register(sub: argparse._SubParsersAction) -> None:
     score.set_defaults(func=_bench_score)
 
 
+def _scenario_args(parser: argparse.ArgumentParser) -> None:
+    """SCENARIO (default: the main job's), ``--horizon`` and ``--set`` of a timed run."""
+    parser.add_argument(
+        "scenario", type=Path, nargs="?", default=Path("scenarios/i24_moderate.toml")
+    )
+    parser.add_argument("--horizon", type=float, help="override simulation.horizon_s [s]")
+    add_overrides(parser)
+
+
+def _scenario(args: argparse.Namespace, *extra: str):
+    """The scenario of :func:`_scenario_args`' arguments, with ``extra`` overrides."""
+    from i24sim.scenarios.schema import load_scenario
+
+    overrides = list(args.overrides)
+    if args.horizon:
+        overrides.append(f"simulation.horizon_s={args.horizon}")
+    return load_scenario(args.scenario, [*overrides, *extra])
+
+
 def _register_run(cmds: argparse._SubParsersAction) -> None:
     """``bench run``."""
     run = cmds.add_parser(
@@ -82,9 +101,7 @@ def _register_run(cmds: argparse._SubParsersAction) -> None:
         "the human-driven run against plain sumo on its own configuration; prints the ratios, "
         "real-time factors and vehicle-steps per second.",
     )
-    run.add_argument("scenario", type=Path, nargs="?", default=Path("scenarios/i24_moderate.toml"))
-    run.add_argument("--horizon", type=float, help="override simulation.horizon_s [s]")
-    add_overrides(run)
+    _scenario_args(run)
     run.add_argument(
         "--repeat", type=int, default=3, help="rounds of the timings; medians are reported"
     )
@@ -107,9 +124,7 @@ def _register_profile_main(cmds: argparse._SubParsersAction) -> None:
         "every component of the loop and prints each component's share of the loop's own work "
         "(docs/performance.md).",
     )
-    prof.add_argument("scenario", type=Path, nargs="?", default=Path("scenarios/i24_moderate.toml"))
-    prof.add_argument("--horizon", type=float, help="override simulation.horizon_s [s]")
-    add_overrides(prof)
+    _scenario_args(prof)
     prof.add_argument("--json", action="store_true", help="print one JSON object")
     prof.set_defaults(func=_bench_profile)
 
@@ -127,14 +142,9 @@ def _register_profile_main(cmds: argparse._SubParsersAction) -> None:
 
 
 def _bench_run(args: argparse.Namespace) -> int:
-    from i24sim.scenarios.schema import load_scenario
     from i24sim.tools.bench.loop import benchmark, benchmark_side_by_side
 
-    overrides = list(args.overrides)
-    if args.horizon:
-        overrides.append(f"simulation.horizon_s={args.horizon}")
-    overrides.append("outputs.report=false")
-    scenario = load_scenario(args.scenario, overrides)
+    scenario = _scenario(args, "outputs.report=false")
     timing = benchmark_side_by_side if args.side_by_side else benchmark
     result = timing(scenario, repeat=args.repeat).as_dict()
     if args.json:
@@ -189,13 +199,9 @@ def _bench_run(args: argparse.Namespace) -> int:
 
 
 def _bench_profile(args: argparse.Namespace) -> int:
-    from i24sim.scenarios.schema import load_scenario
     from i24sim.tools.bench.profile import profile
 
-    overrides = list(args.overrides)
-    if args.horizon:
-        overrides.append(f"simulation.horizon_s={args.horizon}")
-    profiles = profile(load_scenario(args.scenario, overrides))
+    profiles = profile(_scenario(args))
     if args.json:
         print(json.dumps([p.__dict__ | {"own_share": p.own_share} for p in profiles], indent=2))
         return 0

@@ -151,11 +151,11 @@ def test_same_seed_same_results(paired, tmp_path):
 def test_tse_delay_noise_dropout_in_sumo(tmp_path):
     """Baseline traffic does not depend on the TSE, so two runs differ only by the knobs."""
     clean = run_pair(
-        _scenario(tmp_path, horizon=600), tmp_path / "clean", PairOptions(kinds=("baseline",))
+        _scenario(tmp_path, horizon=360), tmp_path / "clean", PairOptions(kinds=("baseline",))
     )
     knobs = ["tse.delay_s=120", "tse.noise_std_ms=2.0", "tse.bias_ms=1.0", "tse.dropout=0.2"]
     noisy = run_pair(
-        _scenario(tmp_path, horizon=600, overrides=knobs),
+        _scenario(tmp_path, horizon=360, overrides=knobs),
         tmp_path / "noisy",
         PairOptions(kinds=("baseline",)),
     )

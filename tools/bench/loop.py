@@ -25,6 +25,7 @@ import tempfile
 import threading
 import time
 import xml.etree.ElementTree as ET
+from collections import defaultdict
 from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
@@ -215,6 +216,47 @@ def _beside_sumo(config_run: Path, timed: Callable[[], T]) -> tuple[T, tuple[flo
     return result, box[0]
 
 
+class _Rounds:
+    """The timings of a benchmark's rounds, per quantity, and the result of their medians."""
+
+    def __init__(self) -> None:
+        self.cols: dict[str, list[float]] = defaultdict(list)
+
+    def run(self, prefix: str, summary: dict, ref: float) -> None:
+        """One loop run (``prefix`` "" controlled, "human_" human-driven) against ``ref`` [s]."""
+        self.cols[f"{prefix}wall"].append(summary["wall_s"])
+        self.cols[f"{prefix}in_sumo"].append(summary["sumo_wall_s"])
+        self.cols[f"{prefix}ref"].append(ref)
+        self.cols[f"{prefix}ratio"].append(summary["wall_s"] / ref)
+
+    def result(
+        self, controlled: dict, updates: tuple[int, int], observed: int, side_by_side: bool
+    ) -> BenchResult:
+        """Medians of every quantity; ``updates`` = (binary's, controlled run's) vehicle updates."""
+        med = {k: float(np.median(v)) for k, v in self.cols.items()}
+        return BenchResult(
+            simulated_s=controlled["simulated_s"],
+            loop_wall_s=med["wall"],
+            loop_in_sumo_s=med["in_sumo"],
+            sumo_wall_s=med["ref"],
+            vehicle_steps=updates[0],
+            avs=controlled["avs"],
+            loop_vehicle_steps=updates[1],
+            stepping_wall_s=med["stepping"],
+            observing_wall_s=med["observing"],
+            observed_avs=observed,
+            human_wall_s=med["human_wall"],
+            human_in_sumo_s=med["human_in_sumo"],
+            human_sumo_wall_s=med["human_ref"],
+            repeat=len(self.cols["ratio"]),
+            ratios=tuple(self.cols["ratio"]),
+            human_ratios=tuple(self.cols["human_ratio"]),
+            stepping_ratios=tuple(self.cols.get("stepping_ratio", ())),
+            observing_ratios=tuple(self.cols.get("observing_ratio", ())),
+            side_by_side=side_by_side,
+        )
+
+
 def benchmark_side_by_side(
     scenario: Scenario, repeat: int = 3, work_dir: Path | None = None
 ) -> BenchResult:
@@ -224,9 +266,7 @@ def benchmark_side_by_side(
     the controlled run, the human-driven run, libsumo stepping alone and stepping while
     observing; each ratio is of one pair, and the medians are over the rounds.
     """
-    cols: dict[str, list[float]] = {k: [] for k in (
-        "wall", "in_sumo", "ref", "ratio", "human_wall", "human_in_sumo", "human_ref",
-        "human_ratio", "stepping", "stepping_ratio", "observing", "observing_ratio")}  # fmt: skip
+    rounds = _Rounds()
     with tempfile.TemporaryDirectory(prefix="i24sim-bench-", dir=work_dir) as tmp:
         prep = Path(tmp) / "inputs"
         write_run_files(scenario, prep)
@@ -237,40 +277,16 @@ def benchmark_side_by_side(
                 timed = functools.partial(run_pair, scenario, Path(tmp) / f"{kind}-{r}", opts)
                 folder, (ref, updates) = _beside_sumo(prep, timed)
                 summary = PairFolder(folder).run(kind).summary()
-                cols[f"{prefix}wall"].append(summary["wall_s"])
-                cols[f"{prefix}in_sumo"].append(summary["sumo_wall_s"])
-                cols[f"{prefix}ref"].append(ref)
-                cols[f"{prefix}ratio"].append(summary["wall_s"] / ref)
+                rounds.run(prefix, summary, ref)
                 if kind == "controlled":
                     run, controlled = PairFolder(folder).run(kind), summary
             for key, every in (("stepping", 0), ("observing", controlled["av_every"])):
                 timed = functools.partial(libsumo_stepping, run.path, n_steps, every)
                 (wall, observed), (ref, _) = _beside_sumo(prep, timed)
-                cols[key].append(wall)
-                cols[f"{key}_ratio"].append(wall / ref)
+                rounds.cols[key].append(wall)
+                rounds.cols[f"{key}_ratio"].append(wall / ref)
         loop_updates = vehicle_updates(run.file(STATISTICS))
-    med = {k: float(np.median(v)) for k, v in cols.items()}
-    return BenchResult(
-        simulated_s=controlled["simulated_s"],
-        loop_wall_s=med["wall"],
-        loop_in_sumo_s=med["in_sumo"],
-        sumo_wall_s=med["ref"],
-        vehicle_steps=updates,
-        avs=controlled["avs"],
-        loop_vehicle_steps=loop_updates,
-        stepping_wall_s=med["stepping"],
-        observing_wall_s=med["observing"],
-        observed_avs=observed,
-        human_wall_s=med["human_wall"],
-        human_in_sumo_s=med["human_in_sumo"],
-        human_sumo_wall_s=med["human_ref"],
-        repeat=len(cols["ratio"]),
-        ratios=tuple(cols["ratio"]),
-        human_ratios=tuple(cols["human_ratio"]),
-        stepping_ratios=tuple(cols["stepping_ratio"]),
-        observing_ratios=tuple(cols["observing_ratio"]),
-        side_by_side=True,
-    )
+    return rounds.result(controlled, (updates, loop_updates), observed, side_by_side=True)
 
 
 def benchmark(scenario: Scenario, repeat: int = 3, work_dir: Path | None = None) -> BenchResult:
@@ -282,49 +298,22 @@ def benchmark(scenario: Scenario, repeat: int = 3, work_dir: Path | None = None)
     observing the AVs, the ``sumo`` binary on it, then the human-driven run and the binary on
     its exported configuration. One simulation at a time.
     """
-    loop, in_sumo, stepping, observing, ref, ratios = [], [], [], [], [], []
-    human, human_in_sumo, human_ref, human_ratios = [], [], [], []
+    rounds = _Rounds()
     for _ in range(max(1, repeat)):
         with tempfile.TemporaryDirectory(prefix="i24sim-bench-", dir=work_dir) as tmp:
-            out = run_pair(scenario, Path(tmp) / "run", PairOptions(jobs=1))
-            pair = PairFolder(out)
+            pair = PairFolder(run_pair(scenario, Path(tmp) / "run", PairOptions(jobs=1)))
             base = pair.run("baseline")
-            base_summary = base.summary()
-            human_sumo = plain_sumo(base.path)[0]
+            rounds.run("human_", base.summary(), plain_sumo(base.path)[0])
             run = pair.run("controlled")
             summary = run.summary()
             n_steps = round(summary["simulated_s"] / summary["step_s"])
-            stepping.append(libsumo_stepping(run.path, n_steps)[0])
+            rounds.cols["stepping"].append(libsumo_stepping(run.path, n_steps)[0])
             wall, observed = libsumo_stepping(run.path, n_steps, summary["av_every"])
-            observing.append(wall)
+            rounds.cols["observing"].append(wall)
             sumo_wall, updates = plain_sumo(run.path)
+            rounds.run("", summary, sumo_wall)
             loop_updates = vehicle_updates(run.file(STATISTICS))
-        loop.append(summary["wall_s"])
-        in_sumo.append(summary["sumo_wall_s"])
-        ref.append(sumo_wall)
-        ratios.append(summary["wall_s"] / sumo_wall)
-        human.append(base_summary["wall_s"])
-        human_in_sumo.append(base_summary["sumo_wall_s"])
-        human_ref.append(human_sumo)
-        human_ratios.append(base_summary["wall_s"] / human_sumo)
-    return BenchResult(
-        simulated_s=summary["simulated_s"],
-        loop_wall_s=float(np.median(loop)),
-        loop_in_sumo_s=float(np.median(in_sumo)),
-        sumo_wall_s=float(np.median(ref)),
-        vehicle_steps=updates,
-        avs=summary["avs"],
-        loop_vehicle_steps=loop_updates,
-        stepping_wall_s=float(np.median(stepping)),
-        observing_wall_s=float(np.median(observing)),
-        observed_avs=observed,
-        human_wall_s=float(np.median(human)),
-        human_in_sumo_s=float(np.median(human_in_sumo)),
-        human_sumo_wall_s=float(np.median(human_ref)),
-        repeat=len(ratios),
-        ratios=tuple(ratios),
-        human_ratios=tuple(human_ratios),
-    )
+    return rounds.result(summary, (updates, loop_updates), observed, side_by_side=False)
 
 
 def _step_only(config: str, n_steps: int, observe_every: int = 0) -> tuple[float, int]:

@@ -42,6 +42,18 @@ def _sweep(tmp_path, horizon=60, **raw):
     return parse_sweep({"base": "base.toml", **raw}, "sweep.toml", tmp_path)
 
 
+def _scores(text: str) -> str:
+    """A score.json's numbers, without the FCD paths it names (the first scoring, in the child,
+    read the run's temporary folder)."""
+
+    def strip(d):
+        if isinstance(d, dict):
+            return {k: strip(v) for k, v in d.items() if k != "source"}
+        return [strip(v) for v in d] if isinstance(d, list) else d
+
+    return json.dumps(strip(json.loads(text)), sort_keys=True)
+
+
 def test_local_batch_resumes_and_contains_failures(tmp_path, capsys, monkeypatch):
     (tmp_path / "broken.net.xml").write_text("<net><edge id='a'")  # a run that raises inside
     sweep = _sweep(
@@ -71,6 +83,16 @@ def test_local_batch_resumes_and_contains_failures(tmp_path, capsys, monkeypatch
     assert failures and json.loads(failures[0].read_text())["error"]
     retried = run_batch(sweep, tmp_path / "out", workers=2, retry_failed=True)
     assert (retried[retried["simulation.net"] != ""].status == "failed").all()
+    # Rescored: every finished run's FCD scored again, a score made by an older analysis replaced.
+    score = next((tmp_path / "out" / "runs").glob("*/score.json"))
+    good = score.read_text()
+    score.write_text("{}")
+    with monkeypatch.context() as patch:
+        patch.setattr(scheduler, "run_job", lambda job, folder, **kw: simulated.append(folder))
+        rescored = run_batch(sweep, tmp_path / "out", workers=2, rescore_done=True)
+    assert simulated == [] and _scores(score.read_text()) == _scores(good)
+    assert not list((tmp_path / "out" / "runs").glob("*/.*.tmp"))
+    assert rescored.mpg_mean.equals(table.mpg_mean)
 
 
 def test_dask_local_cluster_two_runs(tmp_path):

@@ -20,6 +20,8 @@ import json
 import math
 import os
 import sys
+from concurrent.futures import ProcessPoolExecutor
+from multiprocessing import get_context
 from pathlib import Path
 from typing import Any
 
@@ -101,8 +103,26 @@ def score_in_place(folder: Path) -> None:
     real_dir = default_real_drives()
     real = cached_real_drives(real_dir) if real_dir is not None else None
     scores = score_run_folder(run.path, scenario, real=real)
-    run.file(SCORE).write_text(json.dumps(scores.to_dict(), indent=1))
-    scores.energy.vehicles.to_parquet(run.file(SCORE_VEHICLES), index=False)
+    # Each file replaced whole, so a run scored again (``rescore``) is never left half-written.
+    for name, write in (
+        (SCORE, lambda tmp: tmp.write_text(json.dumps(scores.to_dict(), indent=1))),
+        (SCORE_VEHICLES, lambda tmp: scores.energy.vehicles.to_parquet(tmp, index=False)),
+    ):
+        tmp = run.file(name).with_name(f".{name}.tmp")
+        write(tmp)
+        os.replace(tmp, run.file(name))
+
+
+def rescore(folders: list[Path], workers: int = 2) -> int:
+    """Score the finished runs among ``folders`` again with this version's analysis.
+
+    For a batch made before an analysis change (a new validation row, a new metric): no
+    simulation is rerun, each run's FCD is read again. Returns how many runs were scored.
+    """
+    done = [f for f in folders if is_complete(f)]
+    with ProcessPoolExecutor(max(1, workers), mp_context=get_context("spawn")) as pool:
+        list(pool.map(score_in_place, done))
+    return len(done)
 
 
 def _read_result(folder: Path) -> dict[str, Any]:
@@ -151,6 +171,7 @@ def run_batch(
     workers: int = 2,
     dask: Any = None,
     retry_failed: bool = False,
+    rescore_done: bool = False,
     progress_stream=sys.stderr,
 ) -> pd.DataFrame:
     """Run (or resume) a sweep into ``out``; returns the results table (also written).
@@ -162,6 +183,7 @@ def run_batch(
         workers: simulations at a time on this machine (ignored with ``dask``).
         dask: a scheduler address (``tcp://host:8786``) or a ``distributed.Client``.
         retry_failed: run simulations that failed in an earlier attempt again.
+        rescore_done: score every finished run again (:func:`rescore`) before the table.
         progress_stream: where the progress line goes.
     """
     out = Path(out)
@@ -177,6 +199,8 @@ def run_batch(
     ]
     schedule(jobs, fail_dir, workers=workers, dask=dask, retry_failed=retry_failed,
              progress_stream=progress_stream)  # fmt: skip
+    if rescore_done:
+        rescore([runs_dir / key for key in p.jobs], workers)
     table = results_table(p, runs_dir, fail_dir)
     _write_table(table, out)
     return table

@@ -21,6 +21,12 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--workers", type=int, default=2, help="local simulations at once")
     p.add_argument("--dask", metavar="ADDRESS", help="submit to a Dask scheduler instead")
     p.add_argument("--retry-failed", action="store_true", help="run failed simulations again")
+    p.add_argument(
+        "--rescore",
+        action="store_true",
+        help="score every finished run again with this version's analysis (no simulation "
+        "is rerun: after an analysis change, e.g. a new validation row)",
+    )
     p.add_argument("--dry-run", action="store_true", help="list the runs and exit")
     p.set_defaults(func=_batch)
 
@@ -42,7 +48,12 @@ def _batch(args: argparse.Namespace) -> int:
         return 0
     out = args.out or Path("runs") / f"batch-{sweep.name}"
     table = run_batch(
-        sweep, out, workers=args.workers, dask=args.dask, retry_failed=args.retry_failed
+        sweep,
+        out,
+        workers=args.workers,
+        dask=args.dask,
+        retry_failed=args.retry_failed,
+        rescore_done=args.rescore,
     )
     failed = int((table.status == "failed").sum())
     print(f"results: {out / RESULTS_TABLE} and {RESULTS_CSV} ({len(table)} runs, {failed} failed)")

@@ -107,6 +107,7 @@ class AVFleet:
     forks: dict[str, tuple[float, tuple[str, ...]]] = field(default_factory=dict)
     decel: float = 3.0
     _last_leader: dict[str, tuple[str, float, float]] = field(default_factory=dict)
+    _vias: dict[str, tuple[float, str, str]] = field(default_factory=dict)
     _lane_info: dict[str, dict[str, tuple[float, bool]]] = field(default_factory=dict)
     _bound: tuple | None = None
 
@@ -186,6 +187,10 @@ class AVFleet:
             gap = dist + min_gap if lid else inf
             if lane in forks:
                 lid, gap = self._fork_leader(vid, lane, pos, lid, gap)
+            elif lane[:1] == ":" and lane in self._fork_of_via():
+                # inside the fork's junction: its start is ``pos`` behind the AV's front
+                vias = forks[self._vias[lane][2]][1]
+                lid, gap = self._in_junction(vid, vias, -pos, lid, gap)
             prev = last.get(vid)
             leaders.append(lid)
             if lid:
@@ -230,30 +235,68 @@ class AVFleet:
     def _fork_leader(
         self, vid: str, lane: str, pos: float, lid: str, gap: float
     ) -> tuple[str, float]:
-        """The nearer of ``getLeader``'s leader and any vehicle on the fork's internal lanes.
+        """The nearer of ``getLeader``'s leader and any vehicle inside the fork's junction.
 
         Where one lane splits into two (the start of a 5th lane), SUMO's ``getLeader`` stops
         reporting a vehicle on the sibling internal lane a few metres into the junction, but
         the two internal lanes still overlap there: an AV whose leader stopped on the other
         branch drove into it (a junction collision in the lane-change study). So ahead of a
-        fork every vehicle on its internal lanes counts as a leader candidate; ``gap`` [m] is
-        bumper to bumper, like ``getLeader``'s distance plus minGap.
+        fork every vehicle inside its junction counts as a leader candidate
+        (:meth:`_in_junction`); ``gap`` [m] is bumper to bumper, like ``getLeader``'s distance
+        plus minGap.
         """
         length, vias = self.forks[lane]
         remaining = length - pos
         if remaining > LEADER_LOOKAHEAD_M:
             return lid, gap
-        veh = self.api.vehicle
-        on_lane = self.api.lane.getLastStepVehicleIDs
-        for via in vias:
-            for other in on_lane(via):
-                if other == vid or other == lid:
-                    continue
-                candidate = remaining + veh.getLanePosition(other) - veh.getLength(other)
-                if candidate < gap:
-                    lid, gap = other, max(candidate, 0.0)
+        lid, gap = self._in_junction(vid, vias, remaining, lid, gap)
         if lid:
             lid, gap = self._past_diverging(vid, lane, pos, lid, gap)
+        return lid, gap
+
+    def _fork_of_via(self) -> dict[str, tuple[float, str, str]]:
+        """Each fork's internal lane -> (its length [m], the lane after it, the fork's lane)."""
+        if not self._vias and self.forks:
+            lane_api = self.api.lane
+            for fork, (_, vias) in self.forks.items():
+                for via in vias:
+                    after = lane_api.getLinks(via)[0][0]
+                    self._vias[via] = (lane_api.getLength(via), after, fork)
+        return self._vias
+
+    def _fork_lanes(self, lane: str) -> set[str]:
+        """The fork's internal lanes and the lanes after them (where a rear can still be inside)."""
+        geometry = self._fork_of_via()
+        vias = self.forks[lane][1]
+        return {*vias, *(geometry[via][1] for via in vias)}
+
+    def _in_junction(
+        self, vid: str, vias: tuple[str, ...], remaining: float, lid: str, gap: float
+    ) -> tuple[str, float]:
+        """The nearer of ``(lid, gap)`` and every vehicle ahead with its rear inside the junction.
+
+        Inside the junction: on one of the fork's internal lanes ``vias``, or already on the
+        lane after one with its rear still on it (SUMO lists a vehicle on the lane of its
+        front only; a car stopped just past the fork on the other branch overlaps the AV's
+        internal lane: the junction collision of a bottleneck run). ``remaining`` [m]: from
+        the AV's front to the junction's start (negative inside it). Vehicles whose front is
+        not ahead of the AV's are its followers, not leaders.
+        """
+        veh = self.api.vehicle
+        on_lane = self.api.lane.getLastStepVehicleIDs
+        geometry = self._fork_of_via()
+        for via in vias:
+            via_length, after = geometry[via][0], geometry[via][1]
+            for on, offset in ((via, remaining), (after, remaining + via_length)):
+                for other in on_lane(on):
+                    if other == vid or other == lid:
+                        continue
+                    front = offset + veh.getLanePosition(other)
+                    rear = front - veh.getLength(other)
+                    if front <= 0.0 or (on == after and rear >= offset):
+                        continue  # behind the AV's front, or wholly past the junction
+                    if rear < gap:
+                        lid, gap = other, max(rear, 0.0)
         return lid, gap
 
     def _past_diverging(
@@ -280,7 +323,7 @@ class AVFleet:
             lead_links = veh.getNextLinks(lid)
             if not lead_links or lead_links[0][4] == via:
                 return lid, gap
-        elif lead_lane not in self.forks[lane][1] or lead_lane == via:
+        elif lead_lane in (via, branch) or lead_lane not in self._fork_lanes(lane):
             return lid, gap  # on the AV's branch already (or beyond the junction)
         best, best_gap = "", LEADER_LOOKAHEAD_M
         for other in self.api.lane.getLastStepVehicleIDs(lane):

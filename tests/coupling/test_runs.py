@@ -221,7 +221,7 @@ def test_benchmark_plumbing(tmp_path):
     """`bench run` times alternating pairs; this checks its bookkeeping, never a timing."""
     from i24sim.tools.bench.loop import benchmark
 
-    result = benchmark(_scenario(tmp_path, horizon=90), repeat=2, work_dir=tmp_path)
+    result = benchmark(_scenario(tmp_path, horizon=60), repeat=2, work_dir=tmp_path)
     d = result.as_dict()
     assert d["repeat"] == 2 and len(d["ratios"]) == 2
     assert 0 < result.loop_in_sumo_s < result.loop_wall_s

@@ -83,14 +83,16 @@ def test_local_batch_resumes_and_contains_failures(tmp_path, capsys, monkeypatch
     assert failures and json.loads(failures[0].read_text())["error"]
     retried = run_batch(sweep, tmp_path / "out", workers=2, retry_failed=True)
     assert (retried[retried["simulation.net"] != ""].status == "failed").all()
-    # Rescored: every finished run's FCD scored again, a score made by an older analysis replaced.
-    score = next((tmp_path / "out" / "runs").glob("*/score.json"))
+    # Rescored: every simulated run's FCD scored again (a score made by an older analysis
+    # replaced), a run without a score scored instead of simulated again.
+    score, other = sorted((tmp_path / "out" / "runs").glob("*/score.json"))[:2]
     good = score.read_text()
     score.write_text("{}")
+    other.unlink()
     with monkeypatch.context() as patch:
         patch.setattr(scheduler, "run_job", lambda job, folder, **kw: simulated.append(folder))
         rescored = run_batch(sweep, tmp_path / "out", workers=2, rescore_done=True)
-    assert simulated == [] and _scores(score.read_text()) == _scores(good)
+    assert simulated == [] and _scores(score.read_text()) == _scores(good) and other.exists()
     assert not list((tmp_path / "out" / "runs").glob("*/.*.tmp"))
     assert rescored.mpg_mean.equals(table.mpg_mean)
 

@@ -114,12 +114,13 @@ def score_in_place(folder: Path) -> None:
 
 
 def rescore(folders: list[Path], workers: int = 2) -> int:
-    """Score the finished runs among ``folders`` again with this version's analysis.
+    """Score the simulated runs among ``folders`` (again) with this version's analysis.
 
-    For a batch made before an analysis change (a new validation row, a new metric): no
+    For a batch made before an analysis change (a new validation row, a new metric), or runs
+    another driver simulated without a score (``i24sim run`` folders linked into a batch): no
     simulation is rerun, each run's FCD is read again. Returns how many runs were scored.
     """
-    done = [f for f in folders if is_complete(f)]
+    done = [f for f in folders if is_complete(f, scored=False)]
     with ProcessPoolExecutor(max(1, workers), mp_context=get_context("spawn")) as pool:
         list(pool.map(score_in_place, done))
     return len(done)
@@ -183,7 +184,8 @@ def run_batch(
         workers: simulations at a time on this machine (ignored with ``dask``).
         dask: a scheduler address (``tcp://host:8786``) or a ``distributed.Client``.
         retry_failed: run simulations that failed in an earlier attempt again.
-        rescore_done: score every finished run again (:func:`rescore`) before the table.
+        rescore_done: score every simulated run (again, :func:`rescore`) before scheduling,
+            so that only runs without a summary are simulated.
         progress_stream: where the progress line goes.
     """
     out = Path(out)
@@ -197,10 +199,10 @@ def run_batch(
         make_job(scenario, runs_dir / key, then=SCORE_IN_PLACE, command_line="i24sim batch")
         for key, scenario in p.jobs.items()
     ]
+    if rescore_done:  # before scheduling: a simulated run without a score is scored, not rerun
+        rescore([runs_dir / key for key in p.jobs], workers)
     schedule(jobs, fail_dir, workers=workers, dask=dask, retry_failed=retry_failed,
              progress_stream=progress_stream)  # fmt: skip
-    if rescore_done:
-        rescore([runs_dir / key for key in p.jobs], workers)
     table = results_table(p, runs_dir, fail_dir)
     _write_table(table, out)
     return table

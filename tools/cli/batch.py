@@ -24,8 +24,9 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument(
         "--rescore",
         action="store_true",
-        help="score every finished run again with this version's analysis (no simulation "
-        "is rerun: after an analysis change, e.g. a new validation row)",
+        help="first score every simulated run (again) with this version's analysis: after an "
+        "analysis change, e.g. a new validation row, or for i24sim run folders linked into the "
+        "batch; no run that has its summary is simulated again",
     )
     p.add_argument("--dry-run", action="store_true", help="list the runs and exit")
     p.set_defaults(func=_batch)

@@ -1,12 +1,10 @@
-"""The shipped I-24 scenarios: they load, and 10 moderate minutes run without collisions."""
+"""The shipped I-24 scenarios and sweeps load and plan (a moderate pair in SUMO without collisions:
+tests/tools/test_validate_run.py)."""
 
 from __future__ import annotations
 
-import json
-
 import pytest
 
-from i24sim.coupling.runner import PairOptions, run_pair
 from i24sim.scenarios.schema import SCENARIO_DIR, controller_params, load_scenario
 from i24sim.scenarios.sweep import load_sweep
 from i24sim.tools.batch.engine import plan
@@ -58,18 +56,6 @@ def test_the_levels_sweep_is_the_three_shipped_levels():
     shipped = {load_scenario(SCENARIO_DIR / f"i24_{lv}.toml").hash
                for lv in ("light", "moderate", "heavy")}  # fmt: skip
     assert hashes == shipped
-
-
-@pytest.mark.sumo
-def test_ten_moderate_minutes_controlled_no_collisions(tmp_path):
-    scenario = load_scenario(SCENARIO_DIR / "i24_moderate.toml",
-                             ["simulation.horizon_s=600", "simulation.warmup_s=120",
-                              "outputs.report=false"])  # fmt: skip
-    out = run_pair(scenario, tmp_path / "run", PairOptions(kinds=("controlled",)))
-    summary = json.loads((out / "controlled" / "summary.json").read_text())
-    assert summary["avs"] > 40
-    assert summary["collisions"] == 0
-    assert summary["teleports"] == 0
 
 
 def test_the_planner_sweeps_list_each_distinct_cell_once():

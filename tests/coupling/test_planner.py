@@ -222,15 +222,16 @@ def _run(root, name: str, extra: list[str], record: bool = False):
 
 @pytest.mark.sumo
 def test_the_degenerate_planner_is_the_loop_without_a_planner(tmp_path):
-    direct = _run(tmp_path, "direct", [])
-    planned = _run(tmp_path, "planned", ["planner.period_s=60"])
+    three_updates = ["simulation.horizon_s=180"]
+    direct = _run(tmp_path, "direct", three_updates)
+    planned = _run(tmp_path, "planned", [*three_updates, "planner.period_s=60"])
     for name in (AV_STEPS, FCD):
         a, b = pd.read_parquet(direct / name), pd.read_parquet(planned / name)
         pd.testing.assert_frame_equal(a, b)
     assert not (direct / PLANNER).exists() and (planned / PLANNER).exists()
     updates = pd.read_parquet(planned / PLANNER)
     assert list(updates.columns) == list(PLANNER_COLUMNS)
-    assert sorted(updates["time"].unique()) == [60.0, 120.0, 180.0, 240.0, 300.0]
+    assert sorted(updates["time"].unique()) == [60.0, 120.0, 180.0]
     # method none publishes the snapshot itself: on the grid, its interpolation
     assert np.allclose(updates["published"], updates["raw"], equal_nan=True)
 

@@ -150,12 +150,15 @@ def test_same_seed_same_results(paired, tmp_path):
 
 def test_tse_delay_noise_dropout_in_sumo(tmp_path):
     """Baseline traffic does not depend on the TSE, so two runs differ only by the knobs."""
+    hz = ["outputs.fcd_period_s=1"]  # the TSE comes from the detectors, not from the FCD
     clean = run_pair(
-        _scenario(tmp_path, horizon=360), tmp_path / "clean", PairOptions(kinds=("baseline",))
+        _scenario(tmp_path, horizon=360, overrides=hz),
+        tmp_path / "clean",
+        PairOptions(kinds=("baseline",)),
     )
     knobs = ["tse.delay_s=120", "tse.noise_std_ms=2.0", "tse.bias_ms=1.0", "tse.dropout=0.2"]
     noisy = run_pair(
-        _scenario(tmp_path, horizon=360, overrides=knobs),
+        _scenario(tmp_path, horizon=360, overrides=[*hz, *knobs]),
         tmp_path / "noisy",
         PairOptions(kinds=("baseline",)),
     )

@@ -27,6 +27,16 @@ def pair(tmp_path_factory):
 
 
 @pytest.mark.sumo
+def test_the_moderate_pair_runs_without_collisions_or_teleports(pair):
+    """The shipped main job's scenario (7 min, 10 % AVs, every default AV model) in SUMO."""
+    base = json.loads((pair / "baseline" / "summary.json").read_text())
+    ctrl = json.loads((pair / "controlled" / "summary.json").read_text())
+    assert ctrl["avs"] > 40 and base["avs"] == 0
+    for summary in (base, ctrl):
+        assert summary["collisions"] == 0 and summary["teleports"] == 0
+
+
+@pytest.mark.sumo
 def test_report_has_traffic_attribution_and_validation(pair):
     report = (pair / "report.md").read_text()
     for heading in ("## Traffic: travel time, delay, throughput, queue",

@@ -26,11 +26,12 @@ def test_demand_grows_with_level():
 @pytest.mark.parametrize(
     ("name", "runs", "seeds"),
     [("penetration", 30, 5), ("tse_quality", 180, 5), ("lane_change", 90, 5),
-     ("lane_change_quick", 30, 5), ("headline", 5, 5), ("levels", 15, 5), ("heavy", 3, 3),
+     ("lane_change_quick", 30, 5), ("headline", 5, 5), ("levels", 15, 5), ("heavy", 5, 5),
      ("tse_planner", 120, 5), ("tse_planner_heavy", 120, 5), ("tse_planner_quick", 20, 5),
      ("tse_planner_quick_d300", 2, 1), ("tse_planner_heavy_quick", 6, 2),
      ("tse_planner_quick_probes", 3, 3), ("controllers_safety", 6, 3), ("components", 18, 3),
-     ("components_open_loop", 3, 3), ("bottleneck", 5, 5), ("bottleneck_heavy", 5, 5)],
+     ("components_open_loop", 3, 3), ("components_passing", 6, 3), ("bottleneck", 5, 5),
+     ("bottleneck_heavy", 5, 5)],
 )  # fmt: skip
 def test_shipped_sweeps_validate(name, runs, seeds):
     p = plan(load_sweep(SCENARIO_DIR / "sweeps" / f"{name}.toml"))

@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import pytest
 
+from i24sim.scenarios.drivers import I24_CALIBRATED
 from i24sim.scenarios.schema import SCENARIO_DIR, controller_params, load_scenario
 from i24sim.scenarios.sweep import load_sweep
 from i24sim.tools.batch.engine import plan
@@ -37,6 +38,14 @@ def test_shipped_sweeps_validate(name, runs, seeds):
     p = plan(load_sweep(SCENARIO_DIR / "sweeps" / f"{name}.toml"))
     assert len(p.runs) == runs
     assert len({r.seed for r in p.runs}) == seeds
+
+
+def test_the_passing_cell_sets_the_calibrated_drivers_lane_changing():
+    """components_passing.toml writes out I24_CALIBRATED's LC2013 values: they must not drift."""
+    p = plan(load_sweep(SCENARIO_DIR / "sweeps" / "components_passing.toml"))
+    for run in p.runs:
+        assert run.scenario.drivers.model == "table1"
+        assert run.scenario.drivers.lc == I24_CALIBRATED["lc"]
 
 
 def test_the_open_loop_cell_replays_the_components_batchs_own_baselines():

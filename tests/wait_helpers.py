@@ -15,12 +15,14 @@ from typing import TypeVar
 import psutil
 import pytest
 
+from i24sim.coupling.execution import run_folder
+
 #: Default wait for an event that a simulation produces within seconds on an idle machine [s].
 TIMEOUT_S = 300.0
 #: How often a condition is checked [s].
 POLL_S = 0.2
-#: The module every simulation's process runs (``python -m i24sim.coupling.worker JOB.json``).
-WORKER_MODULE = "i24sim.coupling.worker"
+#: The log every simulation's process writes its output into (it holds it open while it runs).
+WORKER_LOG = run_folder.LOG
 
 T = TypeVar("T")
 
@@ -57,13 +59,21 @@ def wait_for_exit(proc, what: str, timeout_s: float = TIMEOUT_S) -> int:
     return proc.returncode
 
 
-def workers(under: Path) -> list[psutil.Process]:
-    """The live simulation processes (any parent) whose command line names a path in ``under``."""
-    out = []
-    for proc in psutil.process_iter(["cmdline", "status"]):
-        cmd = proc.info["cmdline"] or []
-        if proc.info["status"] == psutil.STATUS_ZOMBIE or WORKER_MODULE not in cmd:
+def workers(under: Path) -> dict[psutil.Process, Path]:
+    """The live simulation processes (any parent) writing a run folder under ``under``.
+
+    A simulation's process (forked from the fork server or a fresh interpreter) is found by
+    the log it has open; the value is its run folder (where its job file and progress are).
+    """
+    out = {}
+    for proc in psutil.process_iter(["status"]):
+        try:
+            if proc.info["status"] == psutil.STATUS_ZOMBIE:
+                continue
+            logs = [Path(f.path) for f in proc.open_files() if Path(f.path).name == WORKER_LOG]
+        except (psutil.NoSuchProcess, psutil.AccessDenied):
             continue
-        if str(under) in " ".join(cmd):
-            out.append(proc)
+        for log in logs:
+            if log.is_relative_to(under):
+                out[proc] = log.parent
     return out

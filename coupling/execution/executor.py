@@ -1,7 +1,8 @@
 """The one way simulations are run: each in its own process, into a folder that appears whole.
 
 libsumo allows one simulation per process and a crash must stay contained, so every simulation
-is a child process (``python -m i24sim.coupling.worker JOB.json``). The executor
+is a child process running ``python -m i24sim.coupling.worker JOB.json`` (forked from a fork
+server that imported its modules once, :mod:`~i24sim.coupling.execution.processes`). The executor
 
 - writes each job into a hidden partial folder beside its destination and moves the folder
   into place only when the job (or every job of a group) completed, so an interrupted or failed
@@ -35,6 +36,7 @@ from typing import IO, Any
 
 from i24sim.coupling.execution import run_folder
 from i24sim.coupling.execution.errors import RunError
+from i24sim.coupling.execution.processes import start_worker
 from i24sim.scenarios.schema import Scenario, scenario_from_dict
 
 POLL_S = 0.5  # [s] how often the parent polls its children and redraws the progress
@@ -116,14 +118,7 @@ class _Child:
         job_file = folder / run_folder.JOB
         run_folder.write_json(job_file, job.to_dict(folder))
         self.log = folder / run_folder.LOG
-        env = dict(os.environ, LIBSUMO_AS_TRACI="quiet", PYTHONPATH=_python_path())
-        with self.log.open("w") as fh:
-            self.proc = subprocess.Popen(
-                [sys.executable, "-m", "i24sim.coupling.worker", str(job_file)],
-                stdout=fh,
-                stderr=subprocess.STDOUT,
-                env=env,
-            )
+        self.proc = start_worker([str(job_file)], self.log)
         _LIVE.add(self)
 
     def failed(self) -> RunError | None:
@@ -256,24 +251,6 @@ def write_progress(folder: Path, simulated_s: float, horizon_s: float, wall_s: f
         tmp, {"simulated_s": simulated_s, "horizon_s": horizon_s, "wall_s": wall_s}, indent=None
     )
     os.replace(tmp, path)
-
-
-def _python_path() -> str:
-    """The parent's module search path for a child: what imports here imports there.
-
-    A user's controller module, a notebook's ``sys.path`` additions; the interpreter's own
-    folders are left to the child.
-    """
-    own = {os.path.realpath(p) for p in (sys.prefix, sys.base_prefix, sys.exec_prefix)}
-    extra = [
-        p
-        for p in sys.path
-        if p
-        and os.path.exists(p)
-        and not any(os.path.realpath(p).startswith(prefix + os.sep) for prefix in own)
-    ]
-    inherited = os.environ.get("PYTHONPATH", "")
-    return os.pathsep.join([*extra, *([inherited] if inherited else [])])
 
 
 def _read_progress(folder: Path) -> dict[str, float] | None:

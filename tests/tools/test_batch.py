@@ -8,7 +8,6 @@ import signal
 import subprocess
 import sys
 import threading
-from pathlib import Path
 
 import pandas as pd
 import pytest
@@ -117,9 +116,8 @@ def test_killing_a_simulation_loses_only_that_run(tmp_path):
         target=lambda: result.update(table=run_batch(sweep, tmp_path / "out", workers=2))
     )
     thread.start()
-    victim = wait_for(lambda: workers(tmp_path), "a simulation process of the batch")[0]
-    # it is simulating once it reports progress (its job file is the last argument)
-    wait_for_files(Path(victim.cmdline()[-1]).parent, "progress.json")
+    victim, folder = next(iter(wait_for(lambda: workers(tmp_path), "a batch's simulation").items()))
+    wait_for_files(folder, "progress.json")  # it is simulating once it reports progress
     victim.kill()
     wait_for(lambda: not thread.is_alive(), "the batch to finish after the kill")
     table = result["table"]

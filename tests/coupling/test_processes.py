@@ -1,0 +1,81 @@
+"""Simulation processes forked from the fork server: the same outputs as fresh interpreters,
+the parent's context at the time of the fork, and a user's unguarded script run only once."""
+
+from __future__ import annotations
+
+import json
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+import pandas as pd
+import pytest
+
+from i24sim.coupling.execution import processes, run_folder
+from i24sim.coupling.execution.executor import Job, run_job
+from i24sim.scenarios.schema import SCENARIO_DIR, load_scenario
+
+pytestmark = pytest.mark.sumo
+
+MARK = "I24SIM_TEST_FORK_MARK"  # an environment variable the parent sets after the first fork
+CONTEXT = "context.json"
+#: summary keys that time the run or name its folder (everything else must be equal)
+OF_THE_MACHINE = {"wall_s", "sumo_wall_s", "real_time_factor", "sumo_command"}
+
+
+def record_context(folder: Path) -> None:
+    """A job's ``then``: what the simulation's process saw (environment, folder, path)."""
+    seen = {"mark": os.environ.get(MARK), "cwd": os.getcwd(), "path": sys.path}
+    (Path(folder) / CONTEXT).write_text(json.dumps(seen))
+
+
+def _tables(folder: Path) -> dict[str, pd.DataFrame]:
+    return {p.name: pd.read_parquet(p) for p in sorted(Path(folder).glob("*.parquet"))}
+
+
+def _summary(folder: Path) -> dict:
+    summary = run_folder.RunFolder(folder).summary()
+    return {k: v for k, v in summary.items() if k not in OF_THE_MACHINE}
+
+
+def test_forked_and_fresh_processes_give_the_same_run(tmp_path, monkeypatch):
+    scenario = load_scenario(
+        SCENARIO_DIR / "i24_moderate.toml", ["simulation.horizon_s=60", "simulation.warmup_s=0"]
+    )
+    first = run_job(Job(scenario, controlled=True), tmp_path / "first")  # starts the server
+    monkeypatch.setenv(MARK, "set after the server started")
+    monkeypatch.chdir(tmp_path)
+    then = f"{__name__}:{record_context.__name__}"
+    forked = run_job(Job(scenario, controlled=True, then=then), Path("relative"))
+    seen = json.loads((tmp_path / "relative" / CONTEXT).read_text())
+    assert seen == {"mark": "set after the server started", "cwd": str(tmp_path),
+                    "path": sys.path}  # fmt: skip
+    monkeypatch.setattr(processes, "_fork_server", lambda: None)
+    fresh = run_job(Job(scenario, controlled=True), tmp_path / "fresh")
+    assert _summary(first)["avs"] > 0
+    for other in (tmp_path / forked, fresh):
+        assert _summary(other) == _summary(first)
+        tables, reference = _tables(other), _tables(first)
+        assert tables.keys() == reference.keys() and len(tables) >= 5
+        for name, table in tables.items():
+            pd.testing.assert_frame_equal(table, reference[name], obj=name)
+
+
+def test_a_script_without_a_main_guard_runs_once(tmp_path):
+    """multiprocessing would import the parent's script in each fork: it must not here."""
+    script = tmp_path / "experiment.py"
+    script.write_text(
+        "from pathlib import Path\n"
+        "from i24sim.tools import api\n"
+        f"with Path({str(tmp_path / 'ran')!r}).open('a') as fh:\n"
+        "    fh.write('x')\n"
+        "scenario = api.load_scenario('i24_moderate.toml', {'simulation.horizon_s': 10,\n"
+        "    'simulation.warmup_s': 0, 'outputs.report': False})\n"
+        f"api.run_pair(scenario, {str(tmp_path / 'pair')!r})\n"
+    )
+    done = subprocess.run([sys.executable, str(script)], capture_output=True, text=True)
+    assert done.returncode == 0, done.stderr[-2000:]
+    assert (tmp_path / "ran").read_text() == "x"
+    for kind in ("baseline", "controlled"):
+        assert run_folder.RunFolder(tmp_path / "pair" / kind).complete

@@ -152,20 +152,20 @@ def test_tse_delay_noise_dropout_in_sumo(tmp_path):
     """Baseline traffic does not depend on the TSE, so two runs differ only by the knobs."""
     hz = ["outputs.fcd_period_s=1"]  # the TSE comes from the detectors, not from the FCD
     clean = run_pair(
-        _scenario(tmp_path, horizon=360, overrides=hz),
+        _scenario(tmp_path, horizon=300, overrides=hz),
         tmp_path / "clean",
         PairOptions(kinds=("baseline",)),
     )
-    knobs = ["tse.delay_s=120", "tse.noise_std_ms=2.0", "tse.bias_ms=1.0", "tse.dropout=0.2"]
+    knobs = ["tse.delay_s=60", "tse.noise_std_ms=2.0", "tse.bias_ms=1.0", "tse.dropout=0.2"]
     noisy = run_pair(
-        _scenario(tmp_path, horizon=360, overrides=[*hz, *knobs]),
+        _scenario(tmp_path, horizon=300, overrides=[*hz, *knobs]),
         tmp_path / "noisy",
         PairOptions(kinds=("baseline",)),
     )
     a = pd.read_parquet(clean / "baseline" / "tse.parquet")
     b = pd.read_parquet(noisy / "baseline" / "tse.parquet")
-    assert (b.time_published - b.time_measured == 120).all()
-    assert b.time_published.min() == 180.0
+    assert (b.time_published - b.time_measured == 60).all()
+    assert b.time_published.min() == 120.0
     m = a.merge(b, on=["time_measured", "segment"], suffixes=("_a", "_b"))
     both = m[~m.missing_a & ~m.missing_b]
     err = both.speed_b - both.speed_a

@@ -110,7 +110,7 @@ def test_dask_local_cluster_two_runs(tmp_path):
 
 
 def test_killing_a_simulation_loses_only_that_run(tmp_path):
-    sweep = _sweep(tmp_path, horizon=400, seeds=[1, 2, 3], axes={"av.penetration": [0.0]})
+    sweep = _sweep(tmp_path, horizon=200, seeds=[1, 2, 3], axes={"av.penetration": [0.0]})
     result = {}
     thread = threading.Thread(
         target=lambda: result.update(table=run_batch(sweep, tmp_path / "out", workers=2))

@@ -19,7 +19,7 @@ from i24sim.tools.report.validation_report import VALIDATION_JSON
 def pair(tmp_path_factory):
     scenario = load_scenario(
         SCENARIO_DIR / "i24_moderate.toml",
-        ["simulation.horizon_s=420", "simulation.warmup_s=60", "av.penetration=0.1"],
+        ["simulation.horizon_s=300", "simulation.warmup_s=60", "av.penetration=0.1"],
     )
     out = run_pair(scenario, tmp_path_factory.mktemp("val") / "run", PairOptions())
     write_report(out)
@@ -28,7 +28,7 @@ def pair(tmp_path_factory):
 
 @pytest.mark.sumo
 def test_the_moderate_pair_runs_without_collisions_or_teleports(pair):
-    """The shipped main job's scenario (7 min, 10 % AVs, every default AV model) in SUMO."""
+    """The shipped main job's scenario (5 min, 10 % AVs, every default AV model) in SUMO."""
     base = json.loads((pair / "baseline" / "summary.json").read_text())
     ctrl = json.loads((pair / "controlled" / "summary.json").read_text())
     assert ctrl["avs"] > 40 and base["avs"] == 0

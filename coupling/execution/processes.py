@@ -11,8 +11,9 @@ the parent's environment, working directory and module search path *at the time 
 fork* (as ``python -m`` would have them), its output going to the run's log, the parent's
 main script never imported in it. Where no fork
 server can run (Windows, or inside a daemonic process such as a Dask worker, which may not
-have children of its own), the process is a fresh ``python -m`` interpreter as before. Both
-give the same outputs to the byte (``tests/coupling/test_processes.py``).
+have children of its own), or with ``I24SIM_FORK_SERVER=0``, the process is a fresh ``python
+-m`` interpreter. Both give the same outputs to the byte (``tests/coupling/test_processes.py``);
+``i24sim bench start`` times the two.
 """
 
 from __future__ import annotations
@@ -33,6 +34,8 @@ WORKER_MODULE = "i24sim.coupling.worker"
 PRELOAD = (WORKER_MODULE, "libsumo", "pyarrow.parquet")
 #: Environment every simulation process gets on top of the parent's.
 WORKER_ENV = {"LIBSUMO_AS_TRACI": "quiet"}
+#: Set to ``0`` to start every simulation as a fresh interpreter (no fork server).
+FORK_SERVER_ENV = "I24SIM_FORK_SERVER"
 
 
 class WorkerProcess(Protocol):
@@ -97,7 +100,7 @@ _STARTING = threading.Lock()
 def _fork_server() -> multiprocessing.context.BaseContext | None:
     """The fork server's context (started with the first fork), or ``None`` where none can run."""
     global _CONTEXT
-    if multiprocessing.current_process().daemon:
+    if os.environ.get(FORK_SERVER_ENV, "1") == "0" or multiprocessing.current_process().daemon:
         return None
     if _CONTEXT is None:
         if "forkserver" not in multiprocessing.get_all_start_methods():

@@ -4,6 +4,7 @@ the parent's context at the time of the fork, and a user's unguarded script run 
 from __future__ import annotations
 
 import json
+import multiprocessing
 import os
 import subprocess
 import sys
@@ -15,6 +16,7 @@ import pytest
 from i24sim.coupling.execution import processes, run_folder
 from i24sim.coupling.execution.executor import Job, run_job
 from i24sim.scenarios.schema import SCENARIO_DIR, load_scenario
+from i24sim.tools.bench.start import start_cost
 
 pytestmark = pytest.mark.sumo
 
@@ -26,7 +28,8 @@ OF_THE_MACHINE = {"wall_s", "sumo_wall_s", "real_time_factor", "sumo_command"}
 
 def record_context(folder: Path) -> None:
     """A job's ``then``: what the simulation's process saw (environment, folder, path)."""
-    seen = {"mark": os.environ.get(MARK), "cwd": os.getcwd(), "path": sys.path}
+    seen = {"mark": os.environ.get(MARK), "cwd": os.getcwd(), "path": sys.path,
+            "forked": multiprocessing.parent_process() is not None}  # fmt: skip
     (Path(folder) / CONTEXT).write_text(json.dumps(seen))
 
 
@@ -50,9 +53,10 @@ def test_forked_and_fresh_processes_give_the_same_run(tmp_path, monkeypatch):
     forked = run_job(Job(scenario, controlled=True, then=then), Path("relative"))
     seen = json.loads((tmp_path / "relative" / CONTEXT).read_text())
     assert seen == {"mark": "set after the server started", "cwd": str(tmp_path),
-                    "path": sys.path}  # fmt: skip
-    monkeypatch.setattr(processes, "_fork_server", lambda: None)
-    fresh = run_job(Job(scenario, controlled=True), tmp_path / "fresh")
+                    "path": sys.path, "forked": True}  # fmt: skip
+    monkeypatch.setenv(processes.FORK_SERVER_ENV, "0")
+    fresh = run_job(Job(scenario, controlled=True, then=then), tmp_path / "fresh")
+    assert not json.loads((fresh / CONTEXT).read_text())["forked"]
     assert _summary(first)["avs"] > 0
     for other in (tmp_path / forked, fresh):
         assert _summary(other) == _summary(first)
@@ -60,6 +64,19 @@ def test_forked_and_fresh_processes_give_the_same_run(tmp_path, monkeypatch):
         assert tables.keys() == reference.keys() and len(tables) >= 5
         for name, table in tables.items():
             pd.testing.assert_frame_equal(table, reference[name], obj=name)
+
+
+def test_the_start_bench_times_both_kinds_and_restores_the_environment(tmp_path, monkeypatch):
+    """`bench start`: its bookkeeping, never a timing."""
+    monkeypatch.delenv(processes.FORK_SERVER_ENV, raising=False)
+    scenario = load_scenario(
+        SCENARIO_DIR / "i24_moderate.toml", ["simulation.horizon_s=5", "simulation.warmup_s=0"]
+    )
+    result = start_cost(scenario, repeat=2, work_dir=tmp_path)
+    assert len(result.forked_s) == len(result.fresh_s) == 2 and result.first_s > 0
+    assert min(result.forked_s + result.fresh_s) > 0 and result.to_dict()["horizon_s"] == 5.0
+    assert processes.FORK_SERVER_ENV not in os.environ
+    assert list(tmp_path.iterdir()) == []
 
 
 def test_a_script_without_a_main_guard_runs_once(tmp_path):

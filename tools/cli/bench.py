@@ -66,6 +66,18 @@ def register(sub: argparse._SubParsersAction) -> None:
     batch.add_argument("--workers", type=int, default=2)
     batch.set_defaults(func=_bench_batch)
 
+    start = cmds.add_parser(
+        "start",
+        help="a simulation's process forked from the fork server vs a fresh interpreter",
+        description="Runs the same short controlled run of SCENARIO (default 10 s) alternately "
+        "forked from the fork server and as a fresh interpreter (I24SIM_FORK_SERVER=0) and "
+        "prints the wall times' medians and what the fork server saves per simulation.",
+    )
+    _scenario_args(start)
+    start.add_argument("--repeat", type=int, default=5, help="runs of each kind")
+    start.add_argument("--json", action="store_true", help="print one JSON object")
+    start.set_defaults(func=_bench_start)
+
     score = cmds.add_parser("score", help="FCD scoring throughput (rows per second, one core)")
     score.add_argument("--rows", type=int, default=5_000_000)
     score.set_defaults(func=_bench_score)
@@ -264,6 +276,23 @@ def _bench_batch(args: argparse.Namespace) -> int:
         f"{r.workers} workers {r.walls_s[r.workers]:.1f} s, "
         f"speed-up {r.speed_up:.2f}, parallel efficiency {100 * r.efficiency:.0f} %"
     )
+    return 0
+
+
+def _bench_start(args: argparse.Namespace) -> int:
+    from i24sim.tools.bench.start import start_cost
+
+    given = args.horizon or any(o.startswith("simulation.horizon_s") for o in args.overrides)
+    extra = [] if given else ["simulation.horizon_s=10"]
+    r = start_cost(_scenario(args, "simulation.warmup_s=0", *extra), args.repeat)
+    if args.json:
+        print(json.dumps(r.to_dict()))
+        return 0
+    d = r.to_dict()
+    print(f"a {r.horizon_s:g}-s controlled run, medians of {len(r.forked_s)}: forked "
+          f"{d['forked_median_s']:.2f} s, fresh interpreter {d['fresh_median_s']:.2f} s "
+          f"(saved {r.saved_s:.2f} s per simulation); the first fork, starting the server, "
+          f"{r.first_s:.2f} s")  # fmt: skip
     return 0
 
 

@@ -7,6 +7,7 @@ import xml.etree.ElementTree as ET
 from pathlib import Path
 
 import numpy as np
+import pandas as pd
 import pytest
 
 from i24sim.sumo_net.binaries import binary
@@ -118,29 +119,23 @@ def test_moderate_demand_10_min_no_teleports_no_collisions(tmp_path):
         tmp_path,
         "\n".join(flows),
         end=600,
-        extra=("--fcd-output", str(tmp_path / "fcd.xml"), "--device.fcd.period", "1"),
+        extra=("--fcd-output", str(tmp_path / "fcd.parquet"), "--device.fcd.period", "1",
+               "--fcd-output.attributes", "id,lane,pos,speed"),  # fmt: skip
     )
     assert result["inserted"] > 1000
     assert result["teleports"] == 0, result["stderr"][-2000:]
     assert result["collisions"] == 0, result["stderr"][-2000:]
-    _check_mainline_coordinate_along_trajectories(tmp_path / "fcd.xml")
+    _check_mainline_coordinate_along_trajectories(tmp_path / "fcd.parquet")
 
 
 def _check_mainline_coordinate_along_trajectories(fcd: Path) -> None:
     """x(lane, pos) advances by ~v dt along every trajectory, junctions included."""
     coord = default_coordinate()
-    rows = [
-        (
-            float(ts.get("time")),
-            v.get("id"),
-            v.get("lane"),
-            float(v.get("pos")),
-            float(v.get("speed")),
-        )
-        for ts in ET.parse(fcd).getroot()
-        for v in ts
-    ]
-    time, ids, lanes, pos, speed = (np.array(c) for c in zip(*rows, strict=True))
+    table = pd.read_parquet(fcd)
+    ids, lanes = (table[c].to_numpy(dtype=str) for c in ("vehicle_id", "vehicle_lane"))
+    time, pos, speed = (
+        table[c].to_numpy(dtype=float) for c in ("timestep_time", "vehicle_pos", "vehicle_speed")
+    )
     x = coord.x_of(lanes, pos)
     on_mainline = ~np.isnan(x)
     assert on_mainline.mean() > 0.8

@@ -2,18 +2,19 @@
 
 Every simulation runs the worker module (``python -m i24sim.coupling.worker JOB.json``) in a
 process of its own (libsumo allows one simulation per process; a crash stays contained).
-Started as a fresh interpreter, that process spends about 1.3 s of CPU importing numpy,
+Started as a fresh interpreter, that process spends about a second of CPU importing numpy,
 pandas, pyarrow, libsumo and the loop before its first step, more than a short run simulates.
 So on POSIX the processes are forked from one fork server per parent process
 (``multiprocessing``'s ``forkserver``), which imports those modules once and never starts a
 simulation itself: each fork is still a fresh process that starts exactly one simulation, with
-the parent's environment, working directory and module search path *at the time of the
-fork* (as ``python -m`` would have them), its output going to the run's log, the parent's
-main script never imported in it. Where no fork
-server can run (Windows, or inside a daemonic process such as a Dask worker, which may not
-have children of its own), or with ``I24SIM_FORK_SERVER=0``, the process is a fresh ``python
--m`` interpreter. Both give the same outputs to the byte (``tests/coupling/test_processes.py``);
-``i24sim bench start`` times the two.
+the parent's environment, working directory and module search path *at the time of the fork*
+(as ``python -m`` would have them), its output going to the run's log, and the parent's main
+script never imported in it. The forks run the loop's code as it was when the server started
+(the parent's first simulation), as the parent runs its own. Where no fork server can run
+(Windows, or inside a daemonic process such as a Dask worker, which may not have children of
+its own), or with ``I24SIM_FORK_SERVER=0``, the process is a fresh ``python -m`` interpreter.
+Both give the same outputs to the byte (``tests/coupling/test_processes.py``); ``i24sim bench
+start`` times the two (docs/performance.md).
 """
 
 from __future__ import annotations

@@ -10,8 +10,8 @@ import subprocess
 import sys
 from pathlib import Path
 
-import pandas as pd
 import pytest
+from test_identity import digest_run
 
 from i24sim.coupling.execution import processes, run_folder
 from i24sim.coupling.execution.executor import Job, run_job
@@ -22,8 +22,6 @@ pytestmark = pytest.mark.sumo
 
 MARK = "I24SIM_TEST_FORK_MARK"  # an environment variable the parent sets after the first fork
 CONTEXT = "context.json"
-#: summary keys that time the run or name its folder (everything else must be equal)
-OF_THE_MACHINE = {"wall_s", "sumo_wall_s", "real_time_factor", "sumo_command"}
 
 
 def record_context(folder: Path) -> None:
@@ -31,15 +29,6 @@ def record_context(folder: Path) -> None:
     seen = {"mark": os.environ.get(MARK), "cwd": os.getcwd(), "path": sys.path,
             "forked": multiprocessing.parent_process() is not None}  # fmt: skip
     (Path(folder) / CONTEXT).write_text(json.dumps(seen))
-
-
-def _tables(folder: Path) -> dict[str, pd.DataFrame]:
-    return {p.name: pd.read_parquet(p) for p in sorted(Path(folder).glob("*.parquet"))}
-
-
-def _summary(folder: Path) -> dict:
-    summary = run_folder.RunFolder(folder).summary()
-    return {k: v for k, v in summary.items() if k not in OF_THE_MACHINE}
 
 
 def test_forked_and_fresh_processes_give_the_same_run(tmp_path, monkeypatch):
@@ -57,13 +46,10 @@ def test_forked_and_fresh_processes_give_the_same_run(tmp_path, monkeypatch):
     monkeypatch.setenv(processes.FORK_SERVER_ENV, "0")
     fresh = run_job(Job(scenario, controlled=True, then=then), tmp_path / "fresh")
     assert not json.loads((fresh / CONTEXT).read_text())["forked"]
-    assert _summary(first)["avs"] > 0
+    reference = digest_run(first)  # every table's per-column digests, the summary's numbers
+    assert reference["summary.json"]["avs"] > 0 and len(reference) >= 6
     for other in (tmp_path / forked, fresh):
-        assert _summary(other) == _summary(first)
-        tables, reference = _tables(other), _tables(first)
-        assert tables.keys() == reference.keys() and len(tables) >= 5
-        for name, table in tables.items():
-            pd.testing.assert_frame_equal(table, reference[name], obj=name)
+        assert digest_run(other) == reference
 
 
 def test_the_start_bench_times_both_kinds_and_restores_the_environment(tmp_path, monkeypatch):

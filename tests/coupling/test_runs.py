@@ -232,6 +232,8 @@ def test_benchmark_plumbing(tmp_path):
     assert 0 < result.stepping_wall_s < math.inf
     assert 0 < result.observing_wall_s < math.inf
     assert result.observed_avs > 0  # the observation-only floor really observed vehicles
+    assert 0 < result.replaying_wall_s < math.inf
+    assert d["replay_identical"]  # replaying the commands gives the controlled run's traffic
     assert len(d["human_ratios"]) == 2 and 0 < d["human_own_share"] < 1
     assert 0 < result.human_sumo_wall_s < math.inf
     assert result.vehicle_steps > 0 and result.loop_vehicle_steps > 0
@@ -247,10 +249,11 @@ def test_side_by_side_benchmark_pairs_every_timing_with_the_binary(tmp_path):
     d = result.as_dict()
     assert d["side_by_side"] and d["repeat"] == 1
     for ratios in (result.ratios, result.human_ratios, result.stepping_ratios,
-                   result.observing_ratios):  # fmt: skip
+                   result.observing_ratios, result.replaying_ratios):  # fmt: skip
         assert len(ratios) == 1 and 0 < ratios[0] < math.inf
     assert d["stepping_vs_sumo"] == round(result.stepping_ratios[0], 3)
     assert result.observed_avs > 0 and result.avs > 0 and result.vehicle_steps > 0
+    assert result.replay_identical
     assert 0 < result.loop_in_sumo_s < result.loop_wall_s
     assert list(tmp_path.glob("i24sim-bench-*")) == []
 

@@ -8,7 +8,11 @@ controller and the TSE. A third timing, libsumo stepping the same configuration 
 else in the loop (``python -m i24sim.tools.bench.loop CONFIG N_STEPS``), separates the library's
 own cost from the loop's; a fourth, libsumo stepping while reading the AVs' state the way the
 fleet does and nothing else (``... CONFIG N_STEPS EVERY``), is the floor of any Python loop
-that observes every ``EVERY``-th vehicle each step. The human-driven run is timed the same
+that observes every ``EVERY``-th vehicle each step; a fifth, libsumo stepping it while
+replaying a controlled run's recorded AV commands and nothing else (``... CONFIG N_STEPS 0
+COMMANDS SPEED_MODE LANE_CHANGE_MODE``), is SUMO's own cost of the controlled traffic (the
+same trajectories as the loop's, checked on the FCD) without any of the loop's Python work
+between the steps. The human-driven run is timed the same
 way against the binary on its own exported configuration: its loop has no AVs, no controller
 and no planner, so its ratio is what the loop costs a run that only steps, feeds the TSE and
 records.
@@ -32,13 +36,19 @@ from pathlib import Path
 from typing import TypeVar
 
 import numpy as np
+import pandas as pd
 
 from i24sim.coupling.av.fleet import AVFleet
 from i24sim.coupling.execution import run_folder
-from i24sim.coupling.execution.run_folder import STATISTICS, PairFolder, RunFolder
+from i24sim.coupling.execution.run_folder import COMMANDS, FCD, STATISTICS, PairFolder, RunFolder
 from i24sim.coupling.runner import PairOptions, run_pair
 from i24sim.coupling.sumo.network_files import write_run_files
-from i24sim.coupling.sumo.vehicle_types import HUMAN_TYPE
+from i24sim.coupling.sumo.vehicle_types import (
+    AV_LANE_CHANGE_MODES,
+    AV_TYPE,
+    HUMAN_TYPE,
+    av_speed_mode,
+)
 from i24sim.scenarios.schema import Scenario
 from i24sim.sumo_net.binaries import binary
 
@@ -69,6 +79,10 @@ class BenchResult:
             with the fleet's getters, no controller, no commands [s] (the floor of the loop).
         observed_avs: vehicles the observation-only timing observed (its traffic is the
             reference's, so about ``avs``).
+        replaying_wall_s: libsumo stepping it while replaying a controlled run's recorded AV
+            commands, nothing else in the loop [s] (SUMO's cost of the controlled traffic).
+        replay_identical: whether the replay's FCD equals the recorded run's (the replayed
+            traffic is the controlled run's).
         human_wall_s: wall time of the human-driven libsumo run [s].
         human_in_sumo_s: of that, the time inside libsumo [s].
         human_sumo_wall_s: plain ``sumo`` on the human-driven run's exported configuration [s].
@@ -77,6 +91,7 @@ class BenchResult:
         human_ratios: human-driven loop / sumo of each round.
         stepping_ratios: libsumo stepping alone / sumo of each round (side by side only).
         observing_ratios: stepping + observing / sumo of each round (side by side only).
+        replaying_ratios: replaying the commands / sumo of each round (side by side only).
         side_by_side: each timing ran at the same time as the binary on the other core.
     """
 
@@ -90,6 +105,8 @@ class BenchResult:
     stepping_wall_s: float = math.nan
     observing_wall_s: float = math.nan
     observed_avs: int = 0
+    replaying_wall_s: float = math.nan
+    replay_identical: bool = False
     human_wall_s: float = math.nan
     human_in_sumo_s: float = math.nan
     human_sumo_wall_s: float = math.nan
@@ -98,6 +115,7 @@ class BenchResult:
     human_ratios: tuple[float, ...] = ()
     stepping_ratios: tuple[float, ...] = ()
     observing_ratios: tuple[float, ...] = ()
+    replaying_ratios: tuple[float, ...] = ()
     side_by_side: bool = False
 
     @property
@@ -133,6 +151,11 @@ class BenchResult:
             "observing_vs_sumo": round(
                 self._vs_sumo(self.observing_wall_s, self.observing_ratios), 3
             ),
+            "replaying_wall_s": round(self.replaying_wall_s, 2),
+            "replaying_vs_sumo": round(
+                self._vs_sumo(self.replaying_wall_s, self.replaying_ratios), 3
+            ),
+            "replay_identical": self.replay_identical,
             "real_time_factor_loop": round(self.simulated_s / self.loop_wall_s, 2),
             "real_time_factor_sumo": round(self.simulated_s / self.sumo_wall_s, 2),
             "vehicle_steps": self.vehicle_steps,
@@ -158,6 +181,54 @@ def _copy_inputs(run_dir: Path, tmp: str) -> Path:
     return Path(tmp) / _INPUTS[0]
 
 
+@dataclass(frozen=True)
+class Replay:
+    """A controlled run's recorded AV commands, to replay through libsumo with nothing else.
+
+    Attributes:
+        commands: the run's ``commands.parquet`` (``--record-commands``).
+        speed_mode: the AVs' SUMO speed mode (as the fleet sets it on admission).
+        lane_change_mode: the AVs' SUMO lane-change mode.
+    """
+
+    commands: Path
+    speed_mode: int
+    lane_change_mode: int
+
+    @classmethod
+    def of(cls, run_dir: Path, scenario: Scenario) -> Replay:
+        """The replay of a run recorded with ``--record-commands`` from ``scenario``."""
+        return cls(
+            RunFolder(run_dir).file(COMMANDS),
+            av_speed_mode(scenario.av),
+            AV_LANE_CHANGE_MODES[scenario.av.lane_change],
+        )
+
+    def args(self) -> list[str]:
+        """The child's arguments after ``CONFIG N_STEPS 0``."""
+        return [str(self.commands), str(self.speed_mode), str(self.lane_change_mode)]
+
+
+def _child(
+    run_dir: Path, args: list[str], fcd: bool = False
+) -> tuple[list[str], pd.DataFrame | None]:
+    """Run this module's child on a copy of a run's inputs; (its output words, its FCD table).
+
+    The FCD (``fcd=True``) is read after the child exited, before the copy is removed; None
+    when the configuration writes no parquet FCD.
+    """
+    with tempfile.TemporaryDirectory(prefix="i24sim-bench-") as tmp:
+        config = _copy_inputs(run_dir, tmp)
+        done = subprocess.run(
+            [sys.executable, "-m", CHILD, str(config), *args],
+            check=True,
+            capture_output=True,
+            text=True,
+        )
+        table = RunFolder(tmp).file(FCD)
+        return done.stdout.split(), pd.read_parquet(table) if fcd and table.exists() else None
+
+
 def libsumo_stepping(run_dir: Path, n_steps: int, observe_every: int = 0) -> tuple[float, int]:
     """Wall time [s] of libsumo stepping a run's configuration ``n_steps`` times.
 
@@ -166,17 +237,22 @@ def libsumo_stepping(run_dir: Path, n_steps: int, observe_every: int = 0) -> tup
     own process (libsumo is one simulation per process) on a copy of the inputs. Returns
     (wall [s], vehicles observed).
     """
-    with tempfile.TemporaryDirectory(prefix="i24sim-bench-") as tmp:
-        config = _copy_inputs(run_dir, tmp)
-        args = [str(config), str(n_steps), str(observe_every)]
-        done = subprocess.run(
-            [sys.executable, "-m", CHILD, *args],
-            check=True,
-            capture_output=True,
-            text=True,
-        )
-        wall, observed = done.stdout.split()[-2:]
-        return float(wall), int(observed)
+    words, _ = _child(run_dir, [str(n_steps), str(observe_every)])
+    return float(words[-2]), int(words[-1])
+
+
+def libsumo_replaying(recorded: Path, n_steps: int, replay: Replay) -> tuple[float, bool]:
+    """Wall time [s] of libsumo stepping a recorded run's configuration, replaying its commands.
+
+    Each step only applies the recorded run's AV commands of that step (and, at an AV's first
+    command, its type and modes, as the fleet's admission does): SUMO computes the controlled
+    run's traffic with none of the loop's Python work between the steps. Returns (wall [s],
+    whether the replay's FCD equals ``recorded``'s, i.e. the traffic was the controlled run's).
+    """
+    words, fcd = _child(recorded, [str(n_steps), "0", *replay.args()], fcd=True)
+    own = RunFolder(recorded).file(FCD)
+    same = fcd is not None and own.exists() and fcd.equals(pd.read_parquet(own))
+    return float(words[-2]), same
 
 
 def plain_sumo(run_dir: Path) -> tuple[float, int]:
@@ -230,7 +306,12 @@ class _Rounds:
         self.cols[f"{prefix}ratio"].append(summary["wall_s"] / ref)
 
     def result(
-        self, controlled: dict, updates: tuple[int, int], observed: int, side_by_side: bool
+        self,
+        controlled: dict,
+        updates: tuple[int, int],
+        observed: int,
+        replay_identical: bool,
+        side_by_side: bool,
     ) -> BenchResult:
         """Medians of every quantity; ``updates`` = (binary's, controlled run's) vehicle updates."""
         med = {k: float(np.median(v)) for k, v in self.cols.items()}
@@ -245,6 +326,8 @@ class _Rounds:
             stepping_wall_s=med["stepping"],
             observing_wall_s=med["observing"],
             observed_avs=observed,
+            replaying_wall_s=med["replaying"],
+            replay_identical=replay_identical,
             human_wall_s=med["human_wall"],
             human_in_sumo_s=med["human_in_sumo"],
             human_sumo_wall_s=med["human_ref"],
@@ -253,8 +336,15 @@ class _Rounds:
             human_ratios=tuple(self.cols["human_ratio"]),
             stepping_ratios=tuple(self.cols.get("stepping_ratio", ())),
             observing_ratios=tuple(self.cols.get("observing_ratio", ())),
+            replaying_ratios=tuple(self.cols.get("replaying_ratio", ())),
             side_by_side=side_by_side,
         )
+
+
+def _recorded(scenario: Scenario, tmp: str) -> Path:
+    """The controlled run with its commands recorded (``--record-commands``; not timed)."""
+    opts = PairOptions(jobs=1, kinds=("controlled",), record_commands=True)
+    return PairFolder(run_pair(scenario, Path(tmp) / "recorded", opts)).run("controlled").path
 
 
 def benchmark_side_by_side(
@@ -263,14 +353,17 @@ def benchmark_side_by_side(
     """As :func:`benchmark`, but every timing runs at the same time as the binary.
 
     Each round pairs the binary (on the exported configuration, written once) with, in turn,
-    the controlled run, the human-driven run, libsumo stepping alone and stepping while
-    observing; each ratio is of one pair, and the medians are over the rounds.
+    the controlled run, the human-driven run, libsumo stepping alone, stepping while
+    observing and stepping while replaying the controlled run's commands; each ratio is of
+    one pair, and the medians are over the rounds.
     """
     rounds = _Rounds()
     with tempfile.TemporaryDirectory(prefix="i24sim-bench-", dir=work_dir) as tmp:
         prep = Path(tmp) / "inputs"
         write_run_files(scenario, prep)
         n_steps = round(scenario.simulation.horizon_s / scenario.simulation.step_s)
+        recorded = _recorded(scenario, tmp)
+        replay = Replay.of(recorded, scenario)
         for r in range(max(1, repeat)):
             for kind, prefix in (("controlled", ""), ("baseline", "human_")):
                 opts = PairOptions(jobs=1, kinds=(kind,))
@@ -285,35 +378,45 @@ def benchmark_side_by_side(
                 (wall, observed), (ref, _) = _beside_sumo(prep, timed)
                 rounds.cols[key].append(wall)
                 rounds.cols[f"{key}_ratio"].append(wall / ref)
+            timed = functools.partial(libsumo_replaying, recorded, n_steps, replay)
+            (wall, identical), (ref, _) = _beside_sumo(prep, timed)
+            rounds.cols["replaying"].append(wall)
+            rounds.cols["replaying_ratio"].append(wall / ref)
         loop_updates = vehicle_updates(run.file(STATISTICS))
-    return rounds.result(controlled, (updates, loop_updates), observed, side_by_side=True)
+    return rounds.result(controlled, (updates, loop_updates), observed, identical, True)
 
 
 def benchmark(scenario: Scenario, repeat: int = 3, work_dir: Path | None = None) -> BenchResult:
     """Time the controlled and human-driven runs and plain ``sumo`` on their configurations.
 
-    Six timings, alternately ``repeat`` times, medians reported (single timings of the
+    Seven timings, alternately ``repeat`` times, medians reported (single timings of the
     same run vary by 10-20 % on a shared machine): the controlled run, libsumo stepping its
     exported configuration with nothing else in the loop, libsumo stepping it while only
-    observing the AVs, the ``sumo`` binary on it, then the human-driven run and the binary on
-    its exported configuration. One simulation at a time.
+    observing the AVs, libsumo stepping it while replaying the controlled run's commands
+    (recorded once, before the rounds), the ``sumo`` binary on it, then the human-driven run
+    and the binary on its exported configuration. One simulation at a time.
     """
     rounds = _Rounds()
-    for _ in range(max(1, repeat)):
-        with tempfile.TemporaryDirectory(prefix="i24sim-bench-", dir=work_dir) as tmp:
-            pair = PairFolder(run_pair(scenario, Path(tmp) / "run", PairOptions(jobs=1)))
-            base = pair.run("baseline")
-            rounds.run("human_", base.summary(), plain_sumo(base.path)[0])
-            run = pair.run("controlled")
-            summary = run.summary()
-            n_steps = round(summary["simulated_s"] / summary["step_s"])
-            rounds.cols["stepping"].append(libsumo_stepping(run.path, n_steps)[0])
-            wall, observed = libsumo_stepping(run.path, n_steps, summary["av_every"])
-            rounds.cols["observing"].append(wall)
-            sumo_wall, updates = plain_sumo(run.path)
-            rounds.run("", summary, sumo_wall)
-            loop_updates = vehicle_updates(run.file(STATISTICS))
-    return rounds.result(summary, (updates, loop_updates), observed, side_by_side=False)
+    with tempfile.TemporaryDirectory(prefix="i24sim-bench-", dir=work_dir) as keep:
+        recorded = _recorded(scenario, keep)
+        replay = Replay.of(recorded, scenario)
+        for _ in range(max(1, repeat)):
+            with tempfile.TemporaryDirectory(prefix="i24sim-bench-", dir=work_dir) as tmp:
+                pair = PairFolder(run_pair(scenario, Path(tmp) / "run", PairOptions(jobs=1)))
+                base = pair.run("baseline")
+                rounds.run("human_", base.summary(), plain_sumo(base.path)[0])
+                run = pair.run("controlled")
+                summary = run.summary()
+                n_steps = round(summary["simulated_s"] / summary["step_s"])
+                rounds.cols["stepping"].append(libsumo_stepping(run.path, n_steps)[0])
+                wall, observed = libsumo_stepping(run.path, n_steps, summary["av_every"])
+                rounds.cols["observing"].append(wall)
+                wall, identical = libsumo_replaying(recorded, n_steps, replay)
+                rounds.cols["replaying"].append(wall)
+                sumo_wall, updates = plain_sumo(run.path)
+                rounds.run("", summary, sumo_wall)
+                loop_updates = vehicle_updates(run.file(STATISTICS))
+    return rounds.result(summary, (updates, loop_updates), observed, identical, False)
 
 
 def _step_only(config: str, n_steps: int, observe_every: int = 0) -> tuple[float, int]:
@@ -350,7 +453,49 @@ def _step_only(config: str, n_steps: int, observe_every: int = 0) -> tuple[float
     return time.perf_counter() - t0, fleet.chosen
 
 
-if __name__ == "__main__":  # python -m i24sim.tools.bench.loop CONFIG N_STEPS [OBSERVE_EVERY]
-    every = int(sys.argv[3]) if len(sys.argv) > 3 else 0
-    wall, observed = _step_only(sys.argv[1], int(sys.argv[2]), every)
-    print(f"{wall:.6f} {observed}")
+def _replay_only(config: str, n_steps: int, replay: Replay) -> float:
+    """libsumo: start ``config``, step it replaying ``replay``'s commands, close; wall [s].
+
+    A command recorded at the observed time ``t`` was sent after step ``k = t / dt + 1`` (the
+    loop observes the state of ``t = (k - 1) dt`` after step ``k``); an AV's first command is
+    in its departure step, where the fleet admits it, so its type and modes are set then.
+    """
+    import libsumo  # only the child process steps libsumo
+
+    table = pd.read_parquet(replay.commands, columns=["time", "id", "v_cmd"])
+    dt = float(ET.parse(config).getroot().find(".//step-length").get("value"))
+    step = np.rint(table["time"].to_numpy() / dt).astype(np.int64) + 1
+    ids, values = table["id"].tolist(), table["v_cmd"].tolist()
+    bounds = np.flatnonzero(np.diff(step)) + 1
+    by_step = {
+        int(step[a]): (ids[a:b], values[a:b])
+        for a, b in zip(np.r_[0, bounds], np.r_[bounds, len(ids)], strict=True)
+    }
+    veh, admitted = libsumo.vehicle, set()
+    set_speed = libsumo._libsumo.vehicle_setSpeed  # as AVFleet.actuate
+    t0 = time.perf_counter()  # as _step_only: start, steps and close
+    libsumo.start(["sumo", "-c", config])
+    for k in range(1, n_steps + 1):
+        libsumo.simulationStep()
+        now = by_step.get(k)
+        if now is None:
+            continue
+        for vid, value in zip(*now, strict=True):
+            if vid not in admitted:
+                veh.setType(vid, AV_TYPE)
+                veh.setSpeedMode(vid, replay.speed_mode)
+                veh.setLaneChangeMode(vid, replay.lane_change_mode)
+                admitted.add(vid)
+            set_speed(vid, value if value == value and value >= 0 else -1.0)
+    libsumo.close()
+    return time.perf_counter() - t0
+
+
+if __name__ == "__main__":  # python -m i24sim.tools.bench.loop CONFIG N_STEPS [EVERY [REPLAY...]]
+    if len(sys.argv) > 4:
+        replay = Replay(Path(sys.argv[4]), int(sys.argv[5]), int(sys.argv[6]))
+        print(f"{_replay_only(sys.argv[1], int(sys.argv[2]), replay):.6f} 0")
+    else:
+        every = int(sys.argv[3]) if len(sys.argv) > 3 else 0
+        wall, observed = _step_only(sys.argv[1], int(sys.argv[2]), every)
+        print(f"{wall:.6f} {observed}")

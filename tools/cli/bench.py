@@ -109,7 +109,8 @@ def _register_run(cmds: argparse._SubParsersAction) -> None:
         help="controlled and human-driven runs vs plain sumo on the same exported configurations",
         description="Runs the controlled (mixed-autonomy) simulation of SCENARIO through the "
         "libsumo loop, then, on the same inputs with the same outputs, libsumo stepping alone, "
-        "libsumo stepping while only observing the AVs, and plain `sumo -c run.sumocfg`; then "
+        "libsumo stepping while only observing the AVs, libsumo replaying the controlled run's "
+        "recorded commands, and plain `sumo -c run.sumocfg`; then "
         "the human-driven run against plain sumo on its own configuration; prints the ratios, "
         "real-time factors and vehicle-steps per second.",
     )
@@ -184,6 +185,12 @@ def _bench_run(args: argparse.Namespace) -> int:
     print(
         f"  libsumo stepping + AV observation only: {result['observing_wall_s']:7.1f} s wall "
         f"({result['observing_vs_sumo']:.3f} x sumo: the floor of a Python loop)"
+    )
+    same = "the same traffic" if result["replay_identical"] else "NOT the same traffic: FCD differ"
+    print(
+        f"  libsumo replaying the controlled run's commands: {result['replaying_wall_s']:.1f} s "
+        f"wall ({result['replaying_vs_sumo']:.3f} x sumo: SUMO's cost of the controlled "
+        f"traffic; {same})"
     )
     print(
         f"  ratio loop / sumo: {result['ratio']:.3f} (pairs: "

@@ -126,15 +126,20 @@ class AVFleet:
             first = self.first_index or self.every
             if self.counted < first or (self.counted - first) % self.every:
                 continue
-            veh.setType(vid, self.av_type)
-            veh.setSpeedMode(vid, self.speed_mode)
-            veh.setLaneChangeMode(vid, self.lane_change_mode)
+            self.take_over(vid)
             self.ids.append(vid)
             self.slots.append(len(self.all_ids))
             self.all_ids.append(vid)
             self._lanes_of[vid] = self.route_lanes.get(route, {})
             self._lane_info[vid] = {}
             self.chosen += 1
+
+    def take_over(self, vid: str) -> None:
+        """Make vehicle ``vid`` an AV in SUMO: its type, speed mode and lane-change mode."""
+        veh = self.api.vehicle
+        veh.setType(vid, self.av_type)
+        veh.setSpeedMode(vid, self.speed_mode)
+        veh.setLaneChangeMode(vid, self.lane_change_mode)
 
     def drop(self, arrived: list[str] | tuple[str, ...]) -> None:
         """Forget AVs that left the network."""

@@ -465,14 +465,24 @@ def _replay_only(config: str, n_steps: int, replay: Replay) -> float:
     table = pd.read_parquet(replay.commands, columns=["time", "id", "v_cmd"])
     dt = float(ET.parse(config).getroot().find(".//step-length").get("value"))
     step = np.rint(table["time"].to_numpy() / dt).astype(np.int64) + 1
-    ids, values = table["id"].tolist(), table["v_cmd"].tolist()
+    ids, values = table["id"].tolist(), table["v_cmd"].to_numpy()
     bounds = np.flatnonzero(np.diff(step)) + 1
     by_step = {
         int(step[a]): (ids[a:b], values[a:b])
         for a, b in zip(np.r_[0, bounds], np.r_[bounds, len(ids)], strict=True)
     }
-    veh, admitted = libsumo.vehicle, set()
-    set_speed = libsumo._libsumo.vehicle_setSpeed  # as AVFleet.actuate
+    fleet = AVFleet(  # the fleet's own admission and actuation calls, nothing else
+        api=libsumo,
+        offsets={},
+        every=1,
+        av_type=AV_TYPE,
+        speed_mode=replay.speed_mode,
+        lane_change_mode=replay.lane_change_mode,
+        min_gap=0.0,
+        route_lanes={},
+        counted_type=HUMAN_TYPE,
+    )
+    admitted: set[str] = set()
     t0 = time.perf_counter()  # as _step_only: start, steps and close
     libsumo.start(["sumo", "-c", config])
     for k in range(1, n_steps + 1):
@@ -480,13 +490,11 @@ def _replay_only(config: str, n_steps: int, replay: Replay) -> float:
         now = by_step.get(k)
         if now is None:
             continue
-        for vid, value in zip(*now, strict=True):
+        for vid in now[0]:
             if vid not in admitted:
-                veh.setType(vid, AV_TYPE)
-                veh.setSpeedMode(vid, replay.speed_mode)
-                veh.setLaneChangeMode(vid, replay.lane_change_mode)
+                fleet.take_over(vid)
                 admitted.add(vid)
-            set_speed(vid, value if value == value and value >= 0 else -1.0)
+        fleet.actuate(*now)
     libsumo.close()
     return time.perf_counter() - t0
 

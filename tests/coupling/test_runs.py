@@ -279,15 +279,24 @@ def test_profile_accounts_for_the_loops_own_work(tmp_path):
 
 
 def test_main_job_bench_times_the_command_and_both_binaries(tmp_path):
-    """`bench main`: the README command, then both exported configurations through `sumo`."""
-    from i24sim.tools.bench.main_job import time_main_job
+    """`bench main`: the README command and both exported configurations through `sumo`, ABBA."""
+    from i24sim.tools.bench.main_job import phase_order, time_main_job
 
+    assert phase_order(1) == ("job", "binaries")
+    assert phase_order(4) == ("job", "binaries", "binaries", "job") * 2
+    with pytest.raises(ValueError, match="--repeat must be >= 1"):
+        phase_order(0)
     path = tmp_path / "short.toml"
     path.write_text(SHORT.format(horizon=60))
-    t = time_main_job(path, [], work_dir=tmp_path)
-    assert set(t.run_wall_s) == set(t.binary_s) == {"baseline", "controlled"}
-    assert 0 < t.simulations_s < t.total_s and t.binaries_s >= max(t.binary_s.values())
-    assert t.as_dict()["ratio"] > 0
+    t = time_main_job(path, [], work_dir=tmp_path, repeat=2)
+    assert t.order == ("job", "binaries", "binaries", "job")
+    assert len(t.jobs) == len(t.binaries) == 2
+    for job, pair in zip(t.jobs, t.binaries, strict=True):
+        assert set(job.run_wall_s) == set(pair.binary_s) == {"baseline", "controlled"}
+        assert 0 < job.simulations_s < job.total_s
+        assert pair.both_s >= max(pair.binary_s.values())
+    total = sum(j.total_s for j in t.jobs) / sum(b.both_s for b in t.binaries)
+    assert t.as_dict()["ratio"] == round(total, 3) and t.drift >= 1.0
     assert list(tmp_path.glob("i24sim-bench-*")) == []
 
 

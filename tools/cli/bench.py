@@ -145,10 +145,18 @@ def _register_profile_main(cmds: argparse._SubParsersAction) -> None:
         "main",
         help="the main job's whole wall time vs the two sumo binaries side by side",
         description="Runs `i24sim run SCENARIO` as a user would (both simulations, scoring, "
-        "validation, report), then plain sumo on both runs' exported configurations side by "
-        "side, and prints the ratio (docs/performance.md).",
+        "validation, report) and plain sumo on both runs' exported configurations side by "
+        "side, in the order job, binaries, binaries, job (so a drift of the machine's speed "
+        "cancels), and prints the ratio (docs/performance.md).",
     )
     main.add_argument("scenario", type=Path, nargs="?", default=Path("scenarios/i24_moderate.toml"))
+    main.add_argument(
+        "--repeat",
+        type=int,
+        default=2,
+        help="timings of each phase (default 2: one job-binaries-binaries-job block; an even "
+        "number cancels a drift linear in time, 1 is one job then one binary pair)",
+    )
     add_overrides(main)
     main.add_argument("--json", action="store_true", help="print one JSON object")
     main.set_defaults(func=_bench_main)
@@ -237,20 +245,33 @@ def _bench_profile(args: argparse.Namespace) -> int:
 def _bench_main(args: argparse.Namespace) -> int:
     from i24sim.tools.bench.main_job import time_main_job
 
-    r = time_main_job(args.scenario, list(args.overrides)).as_dict()
+    try:
+        r = time_main_job(args.scenario, list(args.overrides), repeat=args.repeat).as_dict()
+    except ValueError as err:
+        raise SystemExit(str(err)) from None
     if args.json:
         print(json.dumps(r, indent=2))
         return 0
+    jobs, binaries = iter(r["jobs"]), iter(r["binaries"])
+    for phase in r["order"]:
+        if phase == "job":
+            j = next(jobs)
+            print(
+                f"main job ({args.scenario}): {j['total_s']:.1f} s wall (simulations done after "
+                f"{j['simulations_s']:.1f} s; scoring, validation and the report "
+                f"{j['after_simulations_s']:.1f} s); runs' loops "
+                + ", ".join(f"{k} {v:.1f} s" for k, v in j["run_wall_s"].items())
+            )
+        else:
+            b = next(binaries)
+            print(
+                f"two sumo binaries side by side: {b['both_s']:.1f} s ("
+                + ", ".join(f"{k} {v:.1f} s" for k, v in b["binary_s"].items())
+                + ")"
+            )
     print(
-        f"main job ({args.scenario}): {r['total_s']:.1f} s wall (simulations done after "
-        f"{r['simulations_s']:.1f} s; scoring, validation and the report "
-        f"{r['after_simulations_s']:.1f} s); runs' loops "
-        + ", ".join(f"{k} {v:.1f} s" for k, v in r["run_wall_s"].items())
-    )
-    print(
-        f"two sumo binaries side by side: {r['binaries_s']:.1f} s ("
-        + ", ".join(f"{k} {v:.1f} s" for k, v in r["binary_s"].items())
-        + f"); ratio {r['ratio']:.3f}"
+        f"ratio (the jobs' summed wall time over the binaries'): {r['ratio']:.3f}; the binary "
+        f"pairs' slowest / fastest: {r['binary_drift']:.3f}"
     )
     return 0
 

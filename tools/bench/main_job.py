@@ -131,14 +131,16 @@ def _job(scenario: Path, overrides: list[str], out: Path) -> JobTiming:
     t0 = time.time()
     subprocess.run([*cmd, *sets], check=True, capture_output=True)
     total = time.time() - t0
-    runs = {kind: PairFolder(out).run(kind) for kind in PairFolder(out).kinds()}
+    pair = PairFolder(out)
+    runs = {kind: pair.run(kind) for kind in pair.kinds()}
     simulations = max(r.file(SUMMARY).stat().st_mtime for r in runs.values()) - t0
     return JobTiming(total, simulations, {k: float(r.summary()["wall_s"]) for k, r in runs.items()})
 
 
 def _binaries(pair: Path) -> BinaryTiming:
     """Time ``sumo`` on both runs' exported configurations of ``pair``, side by side."""
-    runs = {kind: PairFolder(pair).run(kind) for kind in PairFolder(pair).kinds()}
+    folder = PairFolder(pair)
+    runs = {kind: folder.run(kind) for kind in folder.kinds()}
     ends: dict[str, float] = {}
     threads = [
         threading.Thread(target=lambda k=kind, r=run: ends.update({k: plain_sumo(r.path)[0]}))
